@@ -1,0 +1,31 @@
+# shipsim — the two commands a new user needs: `make run` and `make test`.
+PYTHON ?= python3
+VENV   ?= .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed
+
+.PHONY: run test install bench calibrate clean
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check -e '.[dev]'
+	touch $(STAMP)
+
+install: $(STAMP)
+
+## run the default: DTMB 5512, 35 deg starboard turning circle
+run: $(STAMP)
+	$(BIN)/shipsim run
+
+## the test suite (fails on "no tests collected" too: pytest exits 5)
+test: $(STAMP)
+	$(BIN)/python -m pytest -q
+
+bench: $(STAMP)
+	$(BIN)/python benchmarks/engine.py
+
+calibrate: $(STAMP)
+	$(BIN)/python tools/calibrate_dtmb5512.py
+
+clean:
+	rm -rf $(VENV) results build *.egg-info

@@ -1,0 +1,140 @@
+"""Fixed-step classical Runge–Kutta (RK4) over arrays of states. Knows no ship.
+
+The system is dX/dt = f(t, X, C) for N runs at once (X has shape (N, n)), with controls C (N, m) held
+constant over each step (zero-order hold) and chosen at the start of the step by a controller. After each
+step a stop rule may end runs; a divergence test may end runs with a reason. Ended runs are frozen and no
+longer evaluated; the others go on. Every operation is elementwise over runs, so a batch of N gives the same
+bits as N single runs.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable, Protocol
+
+import numpy as np
+
+OK, STOPPED, DIVERGED, TIME_LIMIT = "ok", "stopped", "diverged", "time_limit"
+
+
+def rk4_step(f: Callable, t: float, X: np.ndarray, h: float) -> np.ndarray:
+    """One classical RK4 step of dX/dt = f(t, X) from t [s] with step h [s]."""
+    k1 = f(t, X)
+    k2 = f(t + 0.5 * h, X + (0.5 * h) * k1)
+    k3 = f(t + 0.5 * h, X + (0.5 * h) * k2)
+    k4 = f(t + h, X + h * k3)
+    return X + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+
+
+class Controller(Protocol):
+    """What the engine asks of a manoeuvre while integrating."""
+
+    def controls(self, t: float, X: np.ndarray, idx: np.ndarray) -> np.ndarray:
+        """Controls (len(idx), m) for the runs ``idx`` (rows of X) over the step starting at t [s]."""
+
+    def stop(self, t: float, X: np.ndarray, idx: np.ndarray) -> np.ndarray:
+        """Boolean mask over ``idx``: runs that have reached their stop rule at time t [s]."""
+
+
+@dataclass
+class EngineResult:
+    """Trajectories of N runs.
+
+    Attributes
+    ----------
+    t : ndarray (n_steps+1,)
+        Sample times [s].
+    states : ndarray (n_steps+1, N, n)
+        States; rows after a run ended repeat its last state.
+    controls : ndarray (n_steps+1, N, m)
+        Control held over the step starting at each sample (last row repeats).
+    last : ndarray (N,) of int
+        Index of each run's last valid sample.
+    status : ndarray (N,) of str
+        'stopped' (stop rule reached), 'time_limit' (ran to the end), or 'diverged'.
+    reason : ndarray (N,) of str
+        Why a run diverged ('' otherwise).
+    """
+
+    t: np.ndarray
+    states: np.ndarray
+    controls: np.ndarray
+    last: np.ndarray
+    status: np.ndarray
+    reason: np.ndarray
+
+
+def integrate(f: Callable, X0: np.ndarray, dt: float, n_steps: int, controller: Controller,
+              diverged: Callable | None = None, t0: float = 0.0) -> EngineResult:
+    """Integrate N runs with RK4 at fixed step.
+
+    Parameters
+    ----------
+    f : callable
+        f(t, X, C) -> dX/dt, arrays (k, n) and (k, m) → (k, n).
+    X0 : ndarray (N, n)
+        Initial states.
+    dt : float
+        Step [s].
+    n_steps : int
+        Maximum number of steps.
+    controller : Controller
+        Gives the controls and the stop rule.
+    diverged : callable, optional
+        diverged(X) -> array of reason strings ('' = fine), for the rows of X.
+    t0 : float
+        Initial time [s].
+    """
+    X0 = np.asarray(X0, dtype=float)
+    if X0.ndim != 2:
+        raise ValueError(f"X0 must have shape (N, n_state), got {X0.shape}")
+    if not (dt > 0 and np.isfinite(dt)):
+        raise ValueError(f"dt must be a positive finite step [s], got {dt!r}")
+    N, n = X0.shape
+    t = t0 + dt * np.arange(n_steps + 1)
+    idx = np.arange(N)
+    C0 = np.asarray(controller.controls(t0, X0, idx), float)
+    if C0.ndim == 1:
+        C0 = C0[:, None]
+    m = C0.shape[1]
+    states = np.empty((n_steps + 1, N, n))
+    controls = np.full((n_steps + 1, N, m), np.nan)
+    states[0] = X0
+    last = np.zeros(N, dtype=int)
+    status = np.full(N, TIME_LIMIT, dtype=object)
+    reason = np.full(N, "", dtype=object)
+    active = idx.copy()
+    X = X0.copy()
+    C = C0
+    k = 0
+    with np.errstate(all="ignore"):
+        for k in range(n_steps):
+            if k > 0:
+                C = np.asarray(controller.controls(t[k], X, active), float).reshape(len(active), m)
+            if k > 0:
+                controls[k] = controls[k - 1]
+            controls[k, active] = C
+            Xn = rk4_step(lambda tt, XX: f(tt, XX, C), t[k], X, dt)
+            states[k + 1] = states[k]
+            states[k + 1, active] = Xn
+            last[active] = k + 1
+            keep = np.ones(len(active), dtype=bool)
+            if diverged is not None:
+                why = diverged(Xn)
+                bad = why != ""
+                if bad.any():
+                    status[active[bad]] = DIVERGED
+                    reason[active[bad]] = why[bad]
+                    keep &= ~bad
+            done = np.asarray(controller.stop(t[k + 1], Xn, active), bool) & keep
+            status[active[done]] = STOPPED
+            keep &= ~done
+            if not keep.all():
+                active, X = active[keep], Xn[keep]
+            else:
+                X = Xn
+            if active.size == 0:
+                break
+    n_used = k + 2 if n_steps > 0 else 1
+    controls[n_used - 1] = controls[max(n_used - 2, 0)]
+    return EngineResult(t=t[:n_used], states=states[:n_used], controls=controls[:n_used], last=last,
+                        status=status, reason=reason)

@@ -1,0 +1,67 @@
+"""Exceptions shared by every layer, and the exit codes the CLI maps them to.
+
+The library raises; it never prints and never exits. Only :mod:`shipsim.cli` turns these into exit codes.
+"""
+from __future__ import annotations
+
+EXIT_OK = 0
+EXIT_FAIL = 1  # a check (lint --strict, a criterion) failed
+EXIT_BAD_INPUT = 2
+EXIT_DIVERGED = 3
+
+
+class ShipsimError(Exception):
+    """Base class of every error shipsim raises on purpose."""
+
+
+class InputError(ShipsimError):
+    """A file or argument is invalid.
+
+    Parameters
+    ----------
+    message : str
+        What is wrong and what is allowed.
+    source : str, optional
+        The file (or ``"--option"``) the value came from.
+    key : str, optional
+        Dotted path of the offending key inside the file, e.g. ``"mass.x_G"``.
+    value : object, optional
+        The offending value as found.
+    """
+
+    def __init__(self, message: str, source: str | None = None, key: str | None = None, value=None):
+        self.message = message
+        self.source = source
+        self.key = key
+        self.value = value
+        super().__init__(str(self))
+
+    def __str__(self) -> str:  # noqa: D401 - one readable line
+        where = []
+        if self.source:
+            where.append(str(self.source))
+        if self.key:
+            where.append(f"key '{self.key}'")
+        prefix = ": ".join([", ".join(where)]) if where else ""
+        val = "" if self.value is None else f" (got {self.value!r})"
+        return f"{prefix}: {self.message}{val}" if prefix else f"{self.message}{val}"
+
+
+class DivergedError(ShipsimError):
+    """A run left the range of physically meaningful states.
+
+    Parameters
+    ----------
+    time : float
+        Simulation time at which the divergence was detected [s].
+    state : dict
+        Last state, named components in SI units.
+    reason : str
+        Which test tripped (non-finite state, speed runaway, yaw-rate runaway).
+    """
+
+    def __init__(self, time: float, state: dict, reason: str):
+        self.time = time
+        self.state = state
+        self.reason = reason
+        super().__init__(f"diverged at t = {time:.3f} s: {reason}; state {state}")

@@ -1,0 +1,162 @@
+"""Small validation toolkit for mapping-shaped YAML.
+
+Every check names the file, the dotted key, the value and what is allowed, and raises
+:class:`shipsim.errors.InputError`. Missing keys are errors, unknown keys are rejected: there are no
+silent defaults except those a schema states explicitly as optional with a default.
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any, Iterable
+
+import yaml
+
+from shipsim.errors import InputError
+
+
+def read_yaml(path: str | Path) -> dict:
+    """Read a YAML file whose top level must be a mapping."""
+    p = Path(path)
+    if not p.is_file():
+        raise InputError("file not found", source=str(p))
+    try:
+        data = yaml.safe_load(p.read_text(encoding="utf-8"))
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        raise InputError(f"not valid YAML{where}: {getattr(exc, 'problem', exc)}", source=str(p)) from None
+    if not isinstance(data, dict):
+        raise InputError("top level must be a mapping of keys to values", source=str(p), value=type(data).__name__)
+    return data
+
+
+class Section:
+    """A view of one mapping in a file, which tracks which keys were read.
+
+    Parameters
+    ----------
+    data : dict
+        The raw mapping.
+    source : str
+        File name, for messages.
+    path : str
+        Dotted key of this mapping inside the file ('' for the top level).
+    """
+
+    def __init__(self, data: Any, source: str, path: str = ""):
+        if not isinstance(data, dict):
+            raise InputError("must be a mapping (key: value lines)", source=source, key=path or None,
+                             value=data)
+        self.data = data
+        self.source = source
+        self.path = path
+        self._seen: set[str] = set()
+
+    def key(self, name: str) -> str:
+        return f"{self.path}.{name}" if self.path else name
+
+    def error(self, name: str | None, message: str, value=None) -> InputError:
+        return InputError(message, source=self.source, key=self.key(name) if name else (self.path or None),
+                          value=value)
+
+    def has(self, name: str) -> bool:
+        return name in self.data
+
+    def raw(self, name: str, required: bool = True, default=None):
+        self._seen.add(name)
+        if name not in self.data or self.data[name] is None:
+            if required:
+                raise self.error(name, "is required")
+            return default
+        return self.data[name]
+
+    def number(self, name: str, required: bool = True, default=None, *, gt=None, ge=None, lt=None, le=None,
+               unit: str = "") -> float | None:
+        val = self.raw(name, required, default)
+        if val is None:
+            return None
+        if isinstance(val, bool) or not isinstance(val, (int, float)):
+            raise self.error(name, f"must be a number{' [' + unit + ']' if unit else ''}", val)
+        x = float(val)
+        if not math.isfinite(x):
+            raise self.error(name, "must be finite", val)
+        bounds = []
+        if gt is not None and not x > gt:
+            bounds.append(f"> {gt}")
+        if ge is not None and not x >= ge:
+            bounds.append(f">= {ge}")
+        if lt is not None and not x < lt:
+            bounds.append(f"< {lt}")
+        if le is not None and not x <= le:
+            bounds.append(f"<= {le}")
+        if bounds:
+            allowed = " and ".join(
+                b for b in [f"> {gt}" if gt is not None else None, f">= {ge}" if ge is not None else None,
+                            f"< {lt}" if lt is not None else None, f"<= {le}" if le is not None else None] if b)
+            raise self.error(name, f"must be {allowed}{' [' + unit + ']' if unit else ''}", val)
+        return x
+
+    def integer(self, name: str, required: bool = True, default=None, *, ge=None) -> int | None:
+        val = self.raw(name, required, default)
+        if val is None:
+            return None
+        if isinstance(val, bool) or not isinstance(val, int):
+            raise self.error(name, "must be a whole number", val)
+        if ge is not None and val < ge:
+            raise self.error(name, f"must be >= {ge}", val)
+        return int(val)
+
+    def string(self, name: str, required: bool = True, default=None) -> str | None:
+        val = self.raw(name, required, default)
+        if val is None:
+            return None
+        if not isinstance(val, str):
+            raise self.error(name, "must be a text string", val)
+        return val
+
+    def choice(self, name: str, allowed: Iterable[str], required: bool = True, default=None) -> str | None:
+        allowed = list(allowed)
+        val = self.raw(name, required, default)
+        if val is None:
+            return None
+        if val not in allowed:
+            raise self.error(name, f"must be one of {', '.join(map(repr, allowed))}", val)
+        return val
+
+    def boolean(self, name: str, required: bool = True, default=None) -> bool | None:
+        val = self.raw(name, required, default)
+        if val is None:
+            return None
+        if not isinstance(val, bool):
+            raise self.error(name, "must be true or false", val)
+        return val
+
+    def section(self, name: str, required: bool = True) -> "Section | None":
+        val = self.raw(name, required)
+        if val is None:
+            return None
+        return Section(val, self.source, self.key(name))
+
+    def sections(self, name: str, required: bool = True) -> list["Section"]:
+        val = self.raw(name, required, [])
+        if not isinstance(val, list):
+            raise self.error(name, "must be a list", val)
+        return [Section(item, self.source, f"{self.key(name)}[{i}]") for i, item in enumerate(val)]
+
+    def number_list(self, name: str, required: bool = True, min_len: int = 1) -> list[float] | None:
+        val = self.raw(name, required)
+        if val is None:
+            return None
+        if not isinstance(val, list) or len(val) < min_len or any(
+                isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x) for x in val):
+            raise self.error(name, f"must be a list of at least {min_len} finite numbers", val)
+        return [float(x) for x in val]
+
+    def finish(self, ignore: Iterable[str] = ()) -> None:
+        """Reject keys that were never read."""
+        unknown = [k for k in self.data if k not in self._seen and k not in set(ignore)]
+        if unknown:
+            k = unknown[0]
+            raise self.error(str(k), f"unknown key; allowed here: {', '.join(sorted(map(str, self._seen)))}",
+                             self.data[k])

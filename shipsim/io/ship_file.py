@@ -1,0 +1,238 @@
+"""Ship files (YAML) → :class:`shipsim.model.ship.Ship`. The file format is documented in README.md."""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+from shipsim.errors import InputError
+from shipsim.io.schema import Section, read_yaml
+from shipsim.model.crossflow import MODES, CrossFlowDrag
+from shipsim.model.derivatives import Acceleration, parse_name
+from shipsim.model.hull import BASES, FACTORIALS, RIGID_BODY, RUDDER_SIGNS, PolynomialHull, basis_area
+from shipsim.model.rudder import Rudder, fujii_normal_force_slope
+from shipsim.model.ship import Ship, SteeringGear
+
+COMPONENT_TYPES = ("rudder", "cross_flow_drag")
+
+
+@dataclass(frozen=True)
+class HullSpec:
+    """What the file declares about its derivative set (kept for the lint and reports)."""
+
+    basis: str
+    factorials: str
+    rigid_body: str
+    rudder_sign: str
+    derivatives: dict
+    asymmetric_terms: tuple
+    provenance: dict
+
+
+def _provenance(sec: Section) -> dict:
+    prov = sec.raw("provenance", required=False, default={})
+    if not isinstance(prov, dict) or not all(isinstance(v, str) for v in prov.values()):
+        raise sec.error("provenance", "must map keys of this section to text saying where each value comes "
+                                      "from", prov)
+    return {str(k): v for k, v in prov.items()}
+
+
+def _check_provenance_keys(sec: Section, prov: dict, allowed) -> None:
+    allowed = set(allowed)
+    for k in prov:
+        if k not in allowed:
+            raise sec.error(f"provenance.{k}", "names no key of this section", k)
+
+
+def parse_hull(sec: Section, L: float, T: float | None, rho: float, U0: float):
+    basis = sec.choice("basis", BASES)
+    factorials = sec.choice("factorials", FACTORIALS)
+    rigid_body = sec.choice("rigid_body", RIGID_BODY)
+    rudder_sign = sec.choice("rudder_sign", RUDDER_SIGNS)
+    if basis == "LT" and T is None:
+        raise sec.error("basis", "the LT basis needs particulars.T_m (the draft)", basis)
+    dsec = sec.section("derivatives")
+    terms, accels, seen = [], [], {}
+    values = {}
+    for name in list(dsec.data):
+        name = str(name)
+        try:
+            parsed = parse_name(name)
+        except ValueError as exc:
+            raise dsec.error(name, str(exc)) from None
+        val = dsec.number(name)
+        canon = (parsed.force, parsed.variable, "dot") if isinstance(parsed, Acceleration) else \
+            (parsed.force, parsed.exponents)
+        if canon in seen:
+            raise dsec.error(name, f"names the same term as '{seen[canon]}'; give each term once", val)
+        seen[canon] = name
+        values[name] = val
+        (accels if isinstance(parsed, Acceleration) else terms).append((parsed, val))
+    asym = sec.raw("asymmetric_terms", required=False, default=[])
+    if not isinstance(asym, list) or any(str(a) not in values for a in asym):
+        raise sec.error("asymmetric_terms", "must be a list of derivative names given in 'derivatives' "
+                                            "(terms declared as propeller asymmetry)", asym)
+    prov = _provenance(sec)
+    _check_provenance_keys(sec, prov, values)
+    sec.finish()
+    hull = PolynomialHull(terms=tuple(terms), accelerations=tuple(accels), basis=basis, factorials=factorials,
+                          rudder_sign=rudder_sign, L=L, T=T if T is not None else L, rho=rho, U0=U0)
+    spec = HullSpec(basis, factorials, rigid_body, rudder_sign, values, tuple(map(str, asym)), prov)
+    return hull, spec
+
+
+def parse_rudder(sec: Section, L: float, T: float | None, rho: float) -> Rudder:
+    has_ratio, has_area = sec.has("area_ratio_LT"), sec.has("area_m2")
+    if has_ratio == has_area:
+        raise sec.error(None, "give exactly one of 'area_ratio_LT' (A_R/(L·T) [-]) and 'area_m2' (A_R [m²])")
+    if has_ratio:
+        if T is None:
+            raise sec.error("area_ratio_LT", "needs particulars.T_m")
+        area = sec.number("area_ratio_LT", gt=0) * L * T
+    else:
+        area = sec.number("area_m2", gt=0, unit="m²")
+    has_slope, has_ar = sec.has("lift_slope_per_rad"), sec.has("aspect_ratio")
+    if has_slope == has_ar:
+        raise sec.error(None, "give exactly one of 'lift_slope_per_rad' (f_α [1/rad]) and 'aspect_ratio' "
+                              "(Λ [-], slope from Fujii's formula)")
+    slope = sec.number("lift_slope_per_rad", gt=0) if has_slope else \
+        fujii_normal_force_slope(sec.number("aspect_ratio", gt=0))
+    stall = math.radians(sec.number("stall_angle_deg", gt=0, le=90, unit="deg"))
+    x_R = sec.number("x_R_L", ge=-1, le=1, unit="L") * L
+    y_R = sec.number("y_R_L", ge=-1, le=1, unit="L") * L
+    gamma = sec.number("gamma_R", ge=0, le=2)
+    t_R = sec.number("t_R", ge=0, lt=1)
+    a_H = sec.number("a_H", ge=-1, le=2)
+    x_H = sec.number("x_H_L", ge=-1, le=1, unit="L") * L
+    ratio = sec.number("inflow_ratio", gt=0, le=3)
+    sec.string("type")
+    prov = _provenance(sec)
+    _check_provenance_keys(sec, prov, sec.data)
+    sec.finish()
+    return Rudder(area=area, lift_slope=slope, stall_angle=stall, x_R=x_R, y_R=y_R, gamma_R=gamma, t_R=t_R,
+                  a_H=a_H, x_H=x_H, inflow_ratio=ratio, L=L, rho=rho)
+
+
+def _scalar_or_list(sec: Section, name: str, n: int | None, unit: str):
+    val = sec.raw(name)
+    if isinstance(val, list):
+        vals = sec.number_list(name, min_len=2)
+        if n is not None and len(vals) != n:
+            raise sec.error(name, f"must have one value per station ({n})", val)
+        if any(x < 0 for x in vals):
+            raise sec.error(name, f"values must be >= 0 [{unit}]", val)
+        return vals
+    return sec.number(name, ge=0, unit=unit)
+
+
+def parse_cross_flow(sec: Section, L: float, T: float | None, rho: float) -> CrossFlowDrag:
+    mode = sec.choice("mode", MODES)
+    stations = [x * L for x in sec.number_list("stations_L", min_len=2)]
+    if any(b <= a for a, b in zip(stations, stations[1:])):
+        raise sec.error("stations_L", "must be strictly increasing (aft to fore, fractions of L from "
+                                      "midship)", sec.data["stations_L"])
+    n = len(stations)
+    draft_raw = sec.raw("draft_m")
+    if draft_raw == "uniform":
+        if T is None:
+            raise sec.error("draft_m", "'uniform' needs particulars.T_m", draft_raw)
+        draft = [T] * n
+    else:
+        d = _scalar_or_list(sec, "draft_m", n, "m")
+        draft = d if isinstance(d, list) else [d] * n
+    c = _scalar_or_list(sec, "cd", n, "-")
+    cd = c if isinstance(c, list) else [c] * n
+    sec.string("type")
+    prov = _provenance(sec)
+    _check_provenance_keys(sec, prov, sec.data)
+    sec.finish()
+    return CrossFlowDrag(stations=tuple(stations), draft=tuple(draft), cd=tuple(cd), mode=mode, rho=rho)
+
+
+def parse_ship(data: dict, source: str = "<ship>", name: str | None = None):
+    """Validate a ship mapping; return ``(Ship, HullSpec)``.
+
+    Parameters
+    ----------
+    data : dict
+        The YAML content.
+    source : str
+        File name for error messages.
+    name : str, optional
+        Identifier (default: the file stem).
+    """
+    top = Section(data, source)
+    title = top.string("title")
+    top.raw("sources", required=False)
+    top.raw("notes", required=False)
+    p = top.section("particulars")
+    L = p.number("L_pp_m", gt=0, unit="m")
+    B = p.number("B_m", required=False, gt=0, unit="m")
+    T = p.number("T_m", required=False, gt=0, unit="m")
+    rho = p.number("rho_kg_m3", ge=900, le=1100, unit="kg/m³")
+    U0 = p.number("U0_m_s", gt=0, unit="m/s")
+    disp = p.number("displacement_m3", required=False, gt=0, unit="m³")
+    lam = p.number("scale_ratio", required=False, ge=1)
+    cb = p.number("C_B", required=False, gt=0, le=1)
+    kind = p.choice("ship_type", ("general", "chemical_tanker", "gas_carrier", "naval"), required=False,
+                    default="general")
+    prov_p = _provenance(p)
+    p.finish()
+
+    ms = top.section("mass")
+    about = ms.choice("inertia_about", ("midship", "cg"))
+    if ms.has("basis"):
+        mb = ms.choice("basis", BASES)
+        if mb == "LT" and T is None:
+            raise ms.error("basis", "the LT basis needs particulars.T_m", mb)
+        A = basis_area(mb, L, T or L)
+        m = ms.number("m_nd", gt=0) * 0.5 * rho * L * A
+        x_G = ms.number("x_G_nd", ge=-0.5, le=0.5) * L
+        I_z = ms.number("I_z_nd", gt=0) * 0.5 * rho * L ** 3 * A
+    else:
+        m = ms.number("m_kg", gt=0, unit="kg")
+        x_G = ms.number("x_G_m", unit="m")
+        if ms.has("I_z_kg_m2") == ms.has("k_zz_m"):
+            raise ms.error(None, "give exactly one of 'I_z_kg_m2' and 'k_zz_m' (yaw radius of gyration)")
+        I_z = ms.number("I_z_kg_m2", gt=0) if ms.has("I_z_kg_m2") else m * ms.number("k_zz_m", gt=0) ** 2
+    if about == "cg":
+        I_z = I_z + m * x_G * x_G
+    prov_m = _provenance(ms)
+    ms.finish()
+
+    sg = top.section("steering_gear")
+    max_angle = math.radians(sg.number("max_angle_deg", gt=0, le=90, unit="deg"))
+    max_rate = math.radians(sg.number("max_rate_deg_s", gt=0, unit="deg/s"))
+    sg.raw("time_constant_s", required=False)
+    if "time_constant_s" not in sg.data:
+        raise sg.error("time_constant_s", "is required: a lag time constant [s] > 0, or null for an ideal "
+                                          "rate limiter")
+    tc = sg.data["time_constant_s"]
+    if tc is not None:
+        tc = sg.number("time_constant_s", gt=0, unit="s")
+    _provenance(sg)
+    sg.finish()
+    gear = SteeringGear(max_angle=max_angle, max_rate=max_rate, time_constant=tc)
+
+    hull, spec = parse_hull(top.section("hull"), L, T, rho, U0)
+    components = [hull]
+    for csec in top.sections("components", required=False):
+        ctype = csec.choice("type", COMPONENT_TYPES)
+        if ctype == "rudder":
+            components.append(parse_rudder(csec, L, T, rho))
+        else:
+            components.append(parse_cross_flow(csec, L, T, rho))
+    top.finish()
+    try:
+        ship = Ship(name=name or Path(source).stem, L=L, B=B or float("nan"), T=T or float("nan"), rho=rho,
+                    U0=U0, m=m, x_G=x_G, I_z=I_z, components=tuple(components), rigid_body=spec.rigid_body,
+                    gear=gear, added_mass=hull.added_mass(), scale_ratio=lam, displacement=disp,
+                    meta={"title": title, "C_B": cb, "ship_type": kind, "provenance": {**prov_p, **prov_m}})
+    except ValueError as exc:
+        raise InputError(str(exc), source=source, key="hull.derivatives") from None
+    return ship, spec
+
+
+def load_ship(path: str | Path):
+    """Read and validate a ship file; return ``(Ship, HullSpec)``."""
+    return parse_ship(read_yaml(path), source=str(path), name=Path(path).stem)

@@ -1,0 +1,165 @@
+"""Derivative lint: what a reviewer would say about a ship's derivative set before simulating it.
+
+Each rule returns :class:`Finding` objects naming the term, the value, the rule and the reason (with the
+seed or handbook it comes from). Levels: 'error' (physically impossible or self-contradictory), 'warning'
+(atypical, worth a look), 'info' (a figure worth knowing, e.g. the stability index).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+from shipsim.model.derivatives import Acceleration, Monomial, parse_name
+from shipsim.model.hull import PolynomialHull, basis_area
+from shipsim.model.rudder import Rudder
+from shipsim.model.ship import Ship
+
+ERROR, WARNING, INFO = "error", "warning", "info"
+LEVELS = (ERROR, WARNING, INFO)
+
+
+@dataclass(frozen=True)
+class Finding:
+    """One lint finding."""
+
+    level: str
+    term: str
+    value: float | None
+    rule: str
+    reason: str
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+def _hull(ship: Ship) -> PolynomialHull:
+    return next(c for c in ship.components if isinstance(c, PolynomialHull))
+
+
+def _nd(spec, ship: Ship):
+    """Mass m', x_G' on the set's basis."""
+    A = basis_area(spec.basis, ship.L, ship.T if math.isfinite(ship.T) else ship.L)
+    return ship.m / (0.5 * ship.rho * ship.L * A), ship.x_G / ship.L
+
+
+def _coef(spec, name: str) -> float:
+    """Value of a term with absorbed factorials (0 when absent)."""
+    for n, val in spec.derivatives.items():
+        p = parse_name(n)
+        q = parse_name(name)
+        if isinstance(p, Monomial) and isinstance(q, Monomial) and p == q:
+            return val
+    return 0.0
+
+
+def linear_stability_index(spec, ship: Ship) -> dict:
+    """Controls-fixed linear stability index of the derivative set (seed 000 eq. 18, seed 001 eq. 32).
+
+    C = Yv'(Nr' − m'x_G') − Nv'(Yr' − m') with hydrodynamic Yr', Nr' (rigid-body terms taken out of the
+    coefficients when the set holds them). Positive C: course stable. Returns a dict of the pieces.
+    """
+    m, xg = _nd(spec, ship)
+    Yv, Nv, Yr, Nr = (_coef(spec, n) for n in ("Yv", "Nv", "Yr", "Nr"))
+    if spec.rigid_body == "in_coefficients":
+        Yr_m, Nr_mx = Yr, Nr  # already (Yr' − m'), (Nr' − m'x_G')
+    else:
+        Yr_m, Nr_mx = Yr - m, Nr - m * xg
+    C = Yv * Nr_mx - Nv * Yr_m
+    lv = Nv / Yv if Yv else float("nan")
+    lr = Nr_mx / Yr_m if Yr_m else float("nan")
+    return {"C": C, "l_v": lv, "l_r": lr, "m_nd": m, "x_G_nd": xg, "Yr_minus_m": Yr_m, "Nr_minus_mxg": Nr_mx}
+
+
+def lint(ship: Ship, spec) -> list[Finding]:
+    """All findings for a ship and its hull spec, errors first."""
+    out: list[Finding] = []
+    terms = {}
+    for name, val in spec.derivatives.items():
+        terms[name] = (parse_name(name), val)
+    asym = set(spec.asymmetric_terms)
+    s = 1.0 if spec.rudder_sign == "positive_to_starboard" else -1.0
+
+    # 1. port–starboard symmetry
+    for name, (p, val) in terms.items():
+        if not isinstance(p, Monomial):
+            continue
+        odd = (p.exponents[1] + p.exponents[2] + p.exponents[3]) % 2
+        want_odd = p.force in ("Y", "N")
+        if bool(odd) != want_odd and val != 0:
+            if name in asym:
+                out.append(Finding(INFO, name, val, "declared asymmetry",
+                                   "breaks port–starboard symmetry; declared as propeller asymmetry"))
+            else:
+                out.append(Finding(ERROR, name, val, "port–starboard symmetry",
+                                   f"{p.force} must be {'odd' if want_odd else 'even'} in (v, r, δ) for a "
+                                   "symmetric hull (seed 001, symmetry of the Taylor expansion); declare it "
+                                   "under hull.asymmetric_terms if it is propeller asymmetry"))
+
+    # 2. signs of the principal damping and added-mass terms
+    for name, rule in (("Yv", "Yv' < 0"), ("Nr", "Nr' < 0"), ("Yvdot", "Yv̇' < 0"), ("Nrdot", "Nṙ' < 0")):
+        if name in terms and terms[name][1] >= 0:
+            out.append(Finding(WARNING, name, terms[name][1], rule,
+                               "sway and yaw damping and added mass are negative for every conventional hull "
+                               "(seed 001; Clarke 1983)"))
+
+    # 3. rudder terms: lever sign and declared sign
+    Yd, Nd = _coef(spec, "Yd"), _coef(spec, "Nd")
+    if Yd and Nd:
+        lever = Nd / Yd
+        if lever > 0:
+            out.append(Finding(ERROR, "Nd/Yd", lever, "rudder lever < 0",
+                               f"Nδ'/Yδ' = {lever:+.3f} L puts the rudder force forward of midship; an aft rudder "
+                               "gives a negative lever (about −0.5 L; seed thesis Table 4.10: −0.45)"))
+    if Nd and s * Nd < 0:
+        out.append(Finding(ERROR, "Nd", Nd, "declared rudder sign",
+                           f"hull.rudder_sign is '{spec.rudder_sign}' but Nδ' = {Nd:+.4g} turns the ship the "
+                           "other way"))
+    has_rudder = any(isinstance(c, Rudder) for c in ship.components)
+    dterms = [n for n, (p, _) in terms.items() if isinstance(p, Monomial) and p.exponents[3] > 0]
+    if has_rudder and dterms:
+        out.append(Finding(WARNING, ", ".join(dterms), None, "rudder counted once",
+                           "the hull set has rudder terms and the ship also has a rudder component"))
+    if not has_rudder and not dterms:
+        out.append(Finding(WARNING, "rudder", None, "rudder present",
+                           "no rudder terms and no rudder component: the rudder cannot turn this ship"))
+
+    # 4. levers of paired Y/N terms without r (force at a point along the hull)
+    byexp = {}
+    for name, (p, val) in terms.items():
+        if isinstance(p, Monomial) and p.force in ("Y", "N") and name not in asym:
+            byexp.setdefault(p.exponents, {})[p.force] = (name, val)
+    for exps, pair in byexp.items():
+        if "Y" in pair and "N" in pair and exps[2] == 0 and pair["Y"][1] != 0:
+            lev = pair["N"][1] / pair["Y"][1]
+            if abs(lev) > 0.5:
+                out.append(Finding(WARNING, f"{pair['N'][0]}/{pair['Y'][0]}", lev, "|N/Y| ≤ 0.5 L",
+                                   f"the lever {lev:+.2f} L of this force lies outside the hull (x = ±0.5 L)"))
+
+    # 5. a surge force that grows with rudder angle
+    for name, (p, val) in terms.items():
+        if isinstance(p, Monomial) and p.force == "X" and p.exponents[3] > 0 and p.exponents[1] == 0 \
+                and p.exponents[2] == 0 and p.exponents[3] % 2 == 0 and val > 0:
+            out.append(Finding(ERROR, name, val, "rudder drag",
+                               "a positive X coefficient in δ² means deflecting the rudder pushes the ship "
+                               "ahead; rudder drag makes it negative (seed 003 eq. 26: X_R = −F sin δ)"))
+
+    # 6. mass properties
+    if ship.displacement:
+        md = ship.rho * ship.displacement
+        mis = ship.m / md - 1.0
+        if abs(mis) > 0.03:
+            out.append(Finding(WARNING, "mass", ship.m, "m = ρ∇ within 3 %",
+                               f"mass {ship.m:.4g} kg differs from ρ∇ = {md:.4g} kg by {100 * mis:+.1f} %"))
+    if abs(ship.x_G) > 0.5 * ship.L:
+        out.append(Finding(ERROR, "x_G", ship.x_G, "|x_G| ≤ L/2", "the centre of gravity lies outside the hull"))
+
+    # 7. linear stability index of the derivative set
+    if all(n in terms for n in ("Yv", "Nv", "Yr", "Nr")):
+        st = linear_stability_index(spec, ship)
+        verdict = "course stable" if st["C"] > 0 else "course unstable"
+        extra = "" if has_rudder is False else " (hull derivatives only; the rudder component adds stability)"
+        out.append(Finding(INFO if st["C"] > 0 else WARNING, "C", st["C"], "C > 0",
+                           f"linear stability index C = Yv'(Nr' − m'x_G') − Nv'(Yr' − m') = {st['C']:.3g}: "
+                           f"{verdict}{extra} (seed 000 eq. 18); l_v = {st['l_v']:.3f}, l_r = {st['l_r']:.3f}"))
+    order = {ERROR: 0, WARNING: 1, INFO: 2}
+    return sorted(out, key=lambda f: order[f.level])

@@ -1,0 +1,192 @@
+"""A ship: mass properties, force components, steering gear; the right-hand side of its 3-DOF equations.
+
+State layout (one row per run, SI units, SNAME axes — see docs/conventions.md):
+
+    x [m] north, y [m] east (position of midship), ψ [rad] heading (positive to starboard),
+    u [m/s] surge, v [m/s] sway (positive to starboard), r [rad/s] yaw rate (positive to starboard),
+    δ [rad] rudder angle (positive = starboard turn).
+
+Equations (origin at midship, CG at x_G forward of it)
+
+    (M_RB + M_A) [u̇, v̇, ṙ]ᵀ = Σ components + (rigid-body Coriolis terms, when ``rigid_body: added_by_engine``)
+    ẋ = u cos ψ − v sin ψ,  ẏ = u sin ψ + v cos ψ,  ψ̇ = r.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from shipsim.model.base import Kinematics
+from shipsim.model.mass import rigid_body_coriolis, rigid_body_mass_matrix
+
+STATE_NAMES = ("x", "y", "psi", "u", "v", "r", "delta")
+IX, IY, IPSI, IU, IV, IR, IDELTA = range(7)
+N_STATE = 7
+
+
+@dataclass(frozen=True)
+class SteeringGear:
+    """Rudder actuator.
+
+    Parameters
+    ----------
+    max_angle : float
+        Rudder angle limit [rad]; commands beyond it are clipped.
+    max_rate : float
+        Rudder rate limit [rad/s].
+    time_constant : float or None
+        First-order lag δ̇ = (δ_c − δ)/T_δ, clipped to the rate limit [s]. ``None`` is an ideal rate
+        limiter; it is integrated as a lag whose time constant is the integration step, so it moves at the full
+        rate until within one step of the command and the lag vanishes as the step goes to zero.
+    """
+
+    max_angle: float
+    max_rate: float
+    time_constant: float | None
+
+
+@dataclass(frozen=True)
+class Ship:
+    """A ship model ready to integrate.
+
+    Parameters
+    ----------
+    name : str
+        Short identifier (file stem).
+    L : float
+        Length between perpendiculars [m].
+    B : float
+        Beam [m].
+    T : float
+        Draft [m].
+    rho : float
+        Water density [kg/m³].
+    U0 : float
+        Approach speed [m/s].
+    m : float
+        Mass [kg].
+    x_G : float
+        LCG, positive forward of midship [m].
+    I_z : float
+        Yaw inertia about midship [kg·m²].
+    components : tuple
+        Force components, each with ``forces(kin) -> (X, Y, N)``.
+    rigid_body : str
+        'added_by_engine' or 'in_coefficients'.
+    gear : SteeringGear
+        Rudder actuator.
+    added_mass : ndarray
+        3×3 dimensional added-mass matrix (already negated derivatives) [kg, kg·m, kg·m²].
+    scale_ratio : float or None
+        Model scale λ (full-scale length = λ·L), if the ship is a model.
+    meta : dict
+        Descriptive fields (title, sources) for reports; never used by the physics.
+    """
+
+    name: str
+    L: float
+    B: float
+    T: float
+    rho: float
+    U0: float
+    m: float
+    x_G: float
+    I_z: float
+    components: tuple
+    rigid_body: str
+    gear: SteeringGear
+    added_mass: np.ndarray
+    scale_ratio: float | None = None
+    displacement: float | None = None
+    meta: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        M = rigid_body_mass_matrix(self.m, self.x_G, self.I_z) + self.added_mass
+        if not np.all(np.isfinite(M)) or np.linalg.det(M) <= 0 or np.any(np.diag(M) <= 0):
+            raise ValueError("mass matrix (rigid body + added mass) is not positive definite: "
+                             f"{M.tolist()}")
+        object.__setattr__(self, "mass_matrix", M)
+        object.__setattr__(self, "_Minv", np.linalg.inv(M))
+
+    @property
+    def time_scale(self) -> float:
+        """L/U0 [s]."""
+        return self.L / self.U0
+
+    def default_dt(self) -> float:
+        """Default integration step [s]: min(L/U0 / 40, (max angle / max rate) / 10).
+
+        Forty steps per ship length travelled resolve the hull dynamics (RK4 error ~1e-6 relative in the
+        turning figures for the bundled ships, see benchmarks/engine.py), and ten steps across a full rudder
+        movement resolve the steering gear.
+        """
+        return min(self.time_scale / 40.0, (self.gear.max_angle / self.gear.max_rate) / 10.0)
+
+    def kinematics(self, X: np.ndarray) -> Kinematics:
+        u, v = X[:, IU], X[:, IV]
+        return Kinematics(u=u, v=v, r=X[:, IR], delta=X[:, IDELTA], U=np.sqrt(u * u + v * v))
+
+    def body_forces(self, X: np.ndarray):
+        """Total external force X, Y [N] and moment N [N·m] about midship for states X (N, 7)."""
+        kin = self.kinematics(X)
+        Fx = np.zeros_like(kin.u)
+        Fy = np.zeros_like(kin.u)
+        Fn = np.zeros_like(kin.u)
+        for comp in self.components:
+            a, b, c = comp.forces(kin)
+            Fx = Fx + a
+            Fy = Fy + b
+            Fn = Fn + c
+        if self.rigid_body == "added_by_engine":
+            a, b, c = rigid_body_coriolis(self.m, self.x_G, kin.u, kin.v, kin.r)
+            Fx = Fx + a
+            Fy = Fy + b
+            Fn = Fn + c
+        return Fx, Fy, Fn
+
+    def rudder_rate(self, delta, delta_cmd, dt: float):
+        """Actuator rate δ̇ [rad/s] for rudder angle δ [rad] and command δ_c [rad] (held over a step dt [s])."""
+        g = self.gear
+        target = np.clip(delta_cmd, -g.max_angle, g.max_angle)
+        tau = g.time_constant if g.time_constant is not None else dt
+        return np.clip((target - delta) / tau, -g.max_rate, g.max_rate)
+
+    def derivatives(self, X: np.ndarray, delta_cmd: np.ndarray, dt: float) -> np.ndarray:
+        """dX/dt for states X (N, 7) under rudder commands δ_c (N,) [rad]; dt is the step [s]."""
+        Fx, Fy, Fn = self.body_forces(X)
+        Mi = self._Minv
+        out = np.empty_like(X)
+        psi, u, v = X[:, IPSI], X[:, IU], X[:, IV]
+        c, s = np.cos(psi), np.sin(psi)
+        out[:, IX] = u * c - v * s
+        out[:, IY] = u * s + v * c
+        out[:, IPSI] = X[:, IR]
+        # explicit 3×3 products (elementwise), so a batch gives the same bits as single runs
+        out[:, IU] = Mi[0, 0] * Fx + Mi[0, 1] * Fy + Mi[0, 2] * Fn
+        out[:, IV] = Mi[1, 0] * Fx + Mi[1, 1] * Fy + Mi[1, 2] * Fn
+        out[:, IR] = Mi[2, 0] * Fx + Mi[2, 1] * Fy + Mi[2, 2] * Fn
+        out[:, IDELTA] = self.rudder_rate(X[:, IDELTA], delta_cmd, dt)
+        return out
+
+    def runaway(self, X: np.ndarray):
+        """Reason string per run where the state left the model's range, else '' (array of str)."""
+        u, v, r = X[:, IU], X[:, IV], X[:, IR]
+        U = np.sqrt(u * u + v * v)
+        reason = np.full(X.shape[0], "", dtype=object)
+        bad = ~np.all(np.isfinite(X), axis=1)
+        reason[bad] = "non-finite state"
+        fast = ~bad & (U > 3.0 * self.U0)
+        reason[fast] = "speed runaway (U > 3·U0)"
+        slow = ~bad & ~fast & (u < 0.05 * self.U0)
+        reason[slow] = "surge speed collapsed (u < 0.05·U0): outside the manoeuvring model's range"
+        spin = ~bad & ~fast & ~slow & (np.abs(r) * self.L / self.U0 > 5.0)
+        reason[spin] = "yaw-rate runaway (|r|·L/U0 > 5)"
+        return reason
+
+    def state_dict(self, row: np.ndarray) -> dict:
+        """One state row as a dict with units in the keys (degrees at the edge)."""
+        return {"x_m": float(row[IX]), "y_m": float(row[IY]), "psi_deg": math.degrees(row[IPSI]),
+                "u_m_s": float(row[IU]), "v_m_s": float(row[IV]), "r_deg_s": math.degrees(row[IR]),
+                "delta_deg": math.degrees(row[IDELTA])}

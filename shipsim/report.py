@@ -1,0 +1,163 @@
+"""Reporter: rich terminal tables, CSV and JSON. The only module besides the CLI that prints.
+
+Units at the edge: lengths in metres and ship lengths, angles in degrees, times in seconds.
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+import tempfile
+from pathlib import Path
+
+TURNING_ROWS = [
+    ("Advance (90°)", "advance_m", "advance_L"),
+    ("Transfer (90°)", "transfer_m", "transfer_L"),
+    ("Tactical diameter (180°)", "tactical_diameter_m", "tactical_diameter_L"),
+    ("Maximum advance", "max_advance_m", "max_advance_L"),
+    ("Maximum transfer", "max_transfer_m", "max_transfer_L"),
+    ("Steady turning diameter", "steady_turning_diameter_m", "steady_turning_diameter_L"),
+]
+TURNING_EXTRA = [
+    ("Time to 90°", "time_to_90_s", "s", "{:.2f}"),
+    ("Time to 180°", "time_to_180_s", "s", "{:.2f}"),
+    ("Time to 360°", "time_to_360_s", "s", "{:.2f}"),
+    ("Steady speed ratio U/U0", "steady_speed_ratio", "-", "{:.3f}"),
+    ("Steady drift angle", "steady_drift_deg", "deg", "{:.2f}"),
+    ("Steady yaw rate", "steady_yaw_rate_deg_s", "deg/s", "{:.3f}"),
+    ("Steady yaw rate r' = rL/U", "steady_yaw_rate_nd", "-", "{:.4f}"),
+]
+
+
+def _fmt(x, fmt="{:.2f}") -> str:
+    if x is None or (isinstance(x, float) and math.isnan(x)):
+        return "—"
+    return fmt.format(x)
+
+
+def clean_json(obj):
+    """Replace NaN/inf by None recursively (JSON has no NaN)."""
+    if isinstance(obj, float):
+        return obj if math.isfinite(obj) else None
+    if isinstance(obj, dict):
+        return {k: clean_json(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [clean_json(v) for v in obj]
+    if hasattr(obj, "item"):
+        return clean_json(obj.item())
+    return obj
+
+
+def run_json(result) -> dict:
+    """The ``--json`` object of a manoeuvre result (documented in README.md)."""
+    runs = []
+    for run in result.runs:
+        d = {"run": run.label, "status": run.status}
+        if run.metrics is not None:
+            d.update(run.metrics.to_dict())
+        else:
+            d.update({"reason": run.reason, "diverged_time_s": run.diverged_time,
+                      "diverged_state": run.diverged_state})
+        runs.append(d)
+    head = {"ship": result.ship, "manoeuvre": result.manoeuvre, "type": result.type, "dt_s": result.dt_s}
+    if len(runs) == 1:
+        return clean_json({**head, **runs[0]})
+    return clean_json({**head, "runs": runs})
+
+
+def print_json(obj, file=None) -> None:
+    print(json.dumps(obj, indent=2), file=file)
+
+
+def turning_table(result, ship):
+    """A rich Table of the turning figures, one column pair per run."""
+    from rich.table import Table
+
+    title = (f"{ship.meta.get('title') or ship.name} — {result.manoeuvre} "
+             f"(U0 = {ship.U0:.4g} m/s, L = {ship.L:.4g} m, dt = {result.dt_s:.4g} s)")
+    table = Table(title=title, title_justify="left")
+    table.add_column("Figure")
+    runs = [r for r in result.runs if r.metrics is not None]
+    for run in runs:
+        table.add_column(f"{run.label} [m]", justify="right")
+        table.add_column("[L]", justify="right")
+    for label, km, kl in TURNING_ROWS:
+        cells = []
+        for run in runs:
+            d = run.metrics.to_dict()
+            cells += [_fmt(d[km], "{:.1f}" if ship.L > 20 else "{:.3f}"), _fmt(d[kl])]
+        table.add_row(label, *cells)
+    for label, key, unit, fmt in TURNING_EXTRA:
+        cells = []
+        for run in runs:
+            d = run.metrics.to_dict()
+            cells += [_fmt(d[key], fmt), unit]
+        table.add_row(label, *cells)
+    return table
+
+
+def print_run(result, ship, console=None) -> None:
+    """Print the figures table, then notes and divergences."""
+    from rich.console import Console
+
+    console = console or Console()
+    if any(r.metrics is not None for r in result.runs):
+        console.print(turning_table(result, ship))
+    for run in result.runs:
+        if run.metrics is not None:
+            for note in run.metrics.notes:
+                console.print(f"[yellow]note[/] {run.label}: {note}")
+            console.print(f"[dim]{run.label}: steady rule — {run.metrics.steady_rule}[/]")
+        else:
+            console.print(f"[bold red]DIVERGED[/] {run.label} at t = {run.diverged_time:.3f} s: {run.reason}")
+            console.print(f"  last state: {run.diverged_state}")
+
+
+def atomic_write_text(path: Path, text: str) -> None:
+    """Write a file via a temporary file in the same folder and a rename (never a half file)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8", newline="") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def write_run_files(result, out_dir: Path) -> list[Path]:
+    """timeseries.csv (all runs, a 'run' column) and metrics.csv under out_dir; returns the paths."""
+    import pandas as pd
+
+    frames = []
+    for run in result.runs:
+        df = run.trajectory.to_pandas()
+        df.insert(0, "run", run.label)
+        frames.append(df)
+    ts = pd.concat(frames, ignore_index=True)
+    paths = [Path(out_dir) / "timeseries.csv", Path(out_dir) / "metrics.csv"]
+    atomic_write_text(paths[0], ts.to_csv(index=False, float_format="%.10g"))
+    atomic_write_text(paths[1], result.to_pandas().to_csv(index=False, float_format="%.10g"))
+    return paths
+
+
+def print_findings(ship, findings, console=None) -> None:
+    """Lint findings as a table."""
+    from rich.console import Console
+    from rich.table import Table
+
+    console = console or Console()
+    table = Table(title=f"Derivative lint — {ship.meta.get('title') or ship.name}", title_justify="left")
+    for col in ("level", "term", "value", "rule", "reason"):
+        table.add_column(col, overflow="fold")
+    style = {"error": "bold red", "warning": "yellow", "info": "dim"}
+    for f in findings:
+        val = "" if f.value is None else f"{f.value:.5g}"
+        table.add_row(f"[{style[f.level]}]{f.level}[/]", f.term, val, f.rule, f.reason)
+    console.print(table)
+    n_err = sum(f.level == "error" for f in findings)
+    n_warn = sum(f.level == "warning" for f in findings)
+    console.print(f"{n_err} error(s), {n_warn} warning(s)")

@@ -1,0 +1,76 @@
+"""Trajectory of one run: named arrays in SI units, with a pandas view in edge units (degrees)."""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """Time history of one run (all arrays of equal length).
+
+    Attributes
+    ----------
+    t : ndarray
+        Time [s].
+    x, y : ndarray
+        Midship position, north and east [m].
+    psi : ndarray
+        Heading, positive to starboard [rad] (continuous, not wrapped).
+    u, v : ndarray
+        Surge and sway velocity at midship [m/s].
+    r : ndarray
+        Yaw rate [rad/s].
+    delta : ndarray
+        Rudder angle, positive = starboard turn [rad].
+    delta_cmd : ndarray
+        Commanded rudder angle [rad].
+    """
+
+    t: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    psi: np.ndarray
+    u: np.ndarray
+    v: np.ndarray
+    r: np.ndarray
+    delta: np.ndarray
+    delta_cmd: np.ndarray
+
+    @property
+    def U(self) -> np.ndarray:
+        """Speed over ground of midship [m/s]."""
+        return np.hypot(self.u, self.v)
+
+    @property
+    def drift(self) -> np.ndarray:
+        """Drift angle β = atan2(−v, u) [rad] (positive when the ship moves to port of its heading)."""
+        return np.arctan2(-self.v, self.u)
+
+    @property
+    def xdot(self) -> np.ndarray:
+        """dx/dt [m/s]."""
+        return self.u * np.cos(self.psi) - self.v * np.sin(self.psi)
+
+    @property
+    def ydot(self) -> np.ndarray:
+        """dy/dt [m/s]."""
+        return self.u * np.sin(self.psi) + self.v * np.cos(self.psi)
+
+    def to_pandas(self):
+        """DataFrame with units in the column names; angles in degrees."""
+        import pandas as pd
+
+        return pd.DataFrame({
+            "t_s": self.t, "x_m": self.x, "y_m": self.y, "psi_deg": np.degrees(self.psi),
+            "u_m_s": self.u, "v_m_s": self.v, "r_deg_s": np.degrees(self.r),
+            "delta_deg": np.degrees(self.delta), "delta_cmd_deg": np.degrees(self.delta_cmd),
+            "U_m_s": self.U, "drift_deg": np.degrees(self.drift),
+        })
+
+
+def deg(x: float) -> float:
+    """Radians to degrees, NaN-safe."""
+    return math.degrees(x) if x == x else float("nan")
