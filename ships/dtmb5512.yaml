@@ -88,7 +88,7 @@ components:
     stall_angle_deg: 35.0
     x_R_L: -0.45
     y_R_L: 0.0
-    gamma_R: 0.6067                  # calibrated
+    gamma_R: 0.6181                  # calibrated
     t_R: 0.0
     a_H: 0.0
     x_H_L: 0.0
@@ -106,6 +106,6 @@ components:
     mode: yaw_only                   # drift nonlinearity is already in Yvvv, Nvvv
     stations_L: [-0.5, 0.5]
     draft_m: uniform
-    cd: 0.6                          # calibrated
+    cd: 0.5997                          # calibrated
     provenance:
       cd: "calibrated: 35 deg turning circle tactical diameter 4.55 L (MARIN free sailing, [T] Table 4.17), tools/calibrate_dtmb5512.py"

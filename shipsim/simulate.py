@@ -1,6 +1,7 @@
 """Orchestrator: a ship and a manoeuvre → the engine → trajectories and figures, as result objects."""
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -80,17 +81,38 @@ def initial_states(ship: Ship, n: int) -> np.ndarray:
     return X0
 
 
+class _WithRudderStart:
+    """Adds the rudder angle at the start of each step to the manoeuvre's command (for the ideal gear)."""
+
+    def __init__(self, ctrl):
+        self.ctrl = ctrl
+
+    def controls(self, t, X, idx):
+        cmd = np.asarray(self.ctrl.controls(t, X, idx), float).reshape(len(idx))
+        return np.column_stack([cmd, X[:, IDELTA]])
+
+    def stop(self, t, X, idx):
+        return self.ctrl.stop(t, X, idx)
+
+
 def integrate_manoeuvre(ship: Ship, manoeuvre, dt: float | None = None, X0: np.ndarray | None = None):
     """Run the engine for every run of ``manoeuvre`` at once; return (EngineResult, controller, dt)."""
-    dt = dt or manoeuvre.dt_s or ship.default_dt()
+    if dt is None and manoeuvre.dt_s is None:
+        # the default step, shortened so that the rudder order falls exactly on a step
+        dt = ship.default_dt()
+        t_app = manoeuvre.approach.seconds(ship.L, ship.U0)
+        if t_app > 0:
+            dt = t_app / math.ceil(t_app / dt - 1e-9)
+    dt = dt or manoeuvre.dt_s
     ctrl = manoeuvre.controller(ship.L, ship.U0, dt)
     n = len(ctrl.deltas)
     X0 = initial_states(ship, n) if X0 is None else X0
 
     def f(t, X, C):
-        return ship.derivatives(X, C[:, 0], dt)
+        return ship.derivatives(X, C[:, 0], dt, C[:, 1])
 
-    res = engine.integrate(f, X0, dt, manoeuvre.n_steps(ship.L, ship.U0, dt), ctrl, diverged=ship.runaway)
+    res = engine.integrate(f, X0, dt, manoeuvre.n_steps(ship.L, ship.U0, dt), _WithRudderStart(ctrl),
+                           diverged=ship.runaway)
     return res, ctrl, dt
 
 

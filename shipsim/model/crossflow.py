@@ -65,8 +65,6 @@ class CrossFlowDrag:
 
     def integrals(self, v, r):
         """(∫ g |w| w dx, ∫ x g |w| w dx) with w = v + x r, g = T·C_d, for arrays v [m/s], r [rad/s]."""
-        if self._g_uniform is not None:
-            return self._uniform_integrals(np.asarray(v, float), np.asarray(r, float))
         v = np.asarray(v, float)[..., None]
         r = np.asarray(r, float)[..., None]
         xs = self._xs
@@ -91,7 +89,7 @@ class CrossFlowDrag:
         return FY, FN
 
     def _uniform_integrals(self, v, r):
-        """Closed form for uniform g: on each side of the kink w = v + x r keeps its sign, so the integrand
+        """Closed form for uniform g (yaw-only part when mode is 'yaw_only'): on each side of the kink w = v + x r keeps its sign, so the integrand
         is ±w² (±x w²), integrated exactly as polynomials — no division by r, exact at r = 0."""
         a, b = float(self._xs[0]), float(self._xs[-1])
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -105,11 +103,19 @@ class CrossFlowDrag:
             d1, d2, d3, d4 = hi - lo, hi * hi - lo * lo, hi ** 3 - lo ** 3, hi ** 4 - lo ** 4
             IY = IY + sgn * (vv * d1 + vr * d2 + rr * d3 / 3.0)
             IN = IN + sgn * (vv * d2 / 2.0 + vr * d3 * (2.0 / 3.0) + rr * d4 / 4.0)
+        if self.mode == "yaw_only":  # the same arithmetic at r = 0, so the difference is exactly 0 there
+            sv = np.sign(v) * vv
+            IY = IY - sv * (b - a)
+            IN = IN - sv * (b * b - a * a) / 2.0
         g = self._g_uniform
         return g * IY, g * IN
 
     def forces(self, kin: Kinematics):
         """X = 0 [N], Y [N], N [N·m] about midship."""
+        if self._g_uniform is not None:
+            IY, IN = self._uniform_integrals(kin.v, kin.r)
+            k = -0.5 * self.rho
+            return np.zeros_like(IY), k * IY, k * IN
         IY, IN = self.integrals(kin.v, kin.r)
         if self.mode == "yaw_only":
             vv = np.abs(kin.v) * kin.v

@@ -38,8 +38,9 @@ class SteeringGear:
         Rudder rate limit [rad/s].
     time_constant : float or None
         First-order lag δ̇ = (δ_c − δ)/T_δ, clipped to the rate limit [s]. ``None`` is an ideal rate
-        limiter; it is integrated as a lag whose time constant is the integration step, so it moves at the full
-        rate until within one step of the command and the lag vanishes as the step goes to zero.
+        limiter: over each step the rudder moves at the constant rate clip((δ_c − δ_n)/h, ±max rate), set
+        from the angle δ_n at the start of the step, so it reaches a command within reach exactly at the end
+        of the step (RK4 integrates the linear motion exactly).
     """
 
     max_angle: float
@@ -116,13 +117,14 @@ class Ship:
         return self.L / self.U0
 
     def default_dt(self) -> float:
-        """Default integration step [s]: min(L/U0 / 40, (max angle / max rate) / 10).
+        """Default integration step [s]: min(L/U0 / 50, (max angle / max rate) / 15).
 
-        Forty steps per ship length travelled resolve the hull dynamics (RK4 error ~1e-6 relative in the
-        turning figures for the bundled ships, see benchmarks/engine.py), and ten steps across a full rudder
-        movement resolve the steering gear.
+        Fifty steps per ship length travelled resolve the hull dynamics, and fifteen steps across a full
+        rudder movement resolve the steering gear, whose rate limit puts a kink in δ(t) that RK4 crosses at
+        third order. With this rule the turning figures of the bundled ships are within 1e-5 relative of a
+        DOP853 rtol 1e-10 reference (tests/test_mariner.py, benchmarks/engine.py).
         """
-        return min(self.time_scale / 40.0, (self.gear.max_angle / self.gear.max_rate) / 10.0)
+        return min(self.time_scale / 50.0, (self.gear.max_angle / self.gear.max_rate) / 15.0)
 
     def kinematics(self, X: np.ndarray) -> Kinematics:
         u, v = X[:, IU], X[:, IV]
@@ -146,15 +148,30 @@ class Ship:
             Fn = Fn + c
         return Fx, Fy, Fn
 
-    def rudder_rate(self, delta, delta_cmd, dt: float):
-        """Actuator rate δ̇ [rad/s] for rudder angle δ [rad] and command δ_c [rad] (held over a step dt [s])."""
+    def rudder_rate(self, delta, delta_cmd, dt: float, delta_start=None):
+        """Actuator rate δ̇ [rad/s].
+
+        Parameters
+        ----------
+        delta : ndarray
+            Rudder angle at the evaluation point [rad].
+        delta_cmd : ndarray
+            Command held over the step [rad].
+        dt : float
+            Step [s].
+        delta_start : ndarray, optional
+            Rudder angle at the start of the step [rad] (used by the ideal rate limiter; default ``delta``).
+        """
         g = self.gear
         target = np.clip(delta_cmd, -g.max_angle, g.max_angle)
-        tau = g.time_constant if g.time_constant is not None else dt
-        return np.clip((target - delta) / tau, -g.max_rate, g.max_rate)
+        if g.time_constant is None:
+            start = delta if delta_start is None else delta_start
+            return np.clip((target - start) / dt, -g.max_rate, g.max_rate)
+        return np.clip((target - delta) / g.time_constant, -g.max_rate, g.max_rate)
 
-    def derivatives(self, X: np.ndarray, delta_cmd: np.ndarray, dt: float) -> np.ndarray:
-        """dX/dt for states X (N, 7) under rudder commands δ_c (N,) [rad]; dt is the step [s]."""
+    def derivatives(self, X: np.ndarray, delta_cmd: np.ndarray, dt: float, delta_start=None) -> np.ndarray:
+        """dX/dt for states X (N, 7) under rudder commands δ_c (N,) [rad]; dt is the step [s];
+        delta_start the rudder angle at the start of the step [rad] (see :class:`SteeringGear`)."""
         Fx, Fy, Fn = self.body_forces(X)
         Mi = self._Minv
         out = np.empty_like(X)
@@ -167,7 +184,7 @@ class Ship:
         out[:, IU] = Mi[0, 0] * Fx + Mi[0, 1] * Fy + Mi[0, 2] * Fn
         out[:, IV] = Mi[1, 0] * Fx + Mi[1, 1] * Fy + Mi[1, 2] * Fn
         out[:, IR] = Mi[2, 0] * Fx + Mi[2, 1] * Fy + Mi[2, 2] * Fn
-        out[:, IDELTA] = self.rudder_rate(X[:, IDELTA], delta_cmd, dt)
+        out[:, IDELTA] = self.rudder_rate(X[:, IDELTA], delta_cmd, dt, delta_start)
         return out
 
     def runaway(self, X: np.ndarray):

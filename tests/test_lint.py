@@ -1,0 +1,70 @@
+"""Derivative lint: the printed-thesis fixture's problems (shared/data/dtmb5512.md), clean bundled ships."""
+import numpy as np
+import pytest
+
+from shipsim.io import load_ship
+from shipsim.lint import linear_stability_index, lint
+from conftest import DATA, SHIPS
+
+
+@pytest.fixture(scope="module")
+def printed():
+    ship, spec = load_ship(DATA / "dtmb5512_thesis_printed.yaml")
+    return lint(ship, spec)
+
+
+def _has(findings, level, term, rule=None):
+    return any(f.level == level and f.term == term and (rule is None or f.rule == rule) for f in findings)
+
+
+def test_printed_thesis_set_problems(printed):
+    """Each problem the data sheet lists for Table 4.12 as printed."""
+    for f in printed:
+        print(f.level, f.term, f.value, f.rule)
+    # Xδδ' > 0 and Xδδu' = 10: the rudder pushes the ship ahead
+    assert _has(printed, "error", "Xdd", "rudder drag") and _has(printed, "error", "Xudd", "rudder drag")
+    # Nδ'/Yδ' = +0.476 L: force forward of the CG
+    lever = next(f for f in printed if f.term == "Nd/Yd")
+    assert lever.level == "error" and lever.value == pytest.approx(0.476, abs=1e-3)
+    # Xδ', Yδδ', Yδv' break port–starboard symmetry
+    for term in ("Xd", "Ydd", "Yvd"):
+        assert _has(printed, "error", term, "port–starboard symmetry")
+    # levers outside the hull: |Nδu'/Yδu'| = 1.3 L, |Nδδδu'/Yδδδu'| = 2.8 L, |Nvδδ'/Yvδδ'| = 2.1 L
+    levers = {f.term: f.value for f in printed if f.rule == "|N/Y| ≤ 0.5 L"}
+    assert abs(levers["Nud/Yud"]) == pytest.approx(1.3, abs=0.01)
+    assert abs(levers["Nuddd/Yuddd"]) == pytest.approx(2.8, abs=0.01)
+    assert abs(levers["Nvdd/Yvdd"]) == pytest.approx(2.07, abs=0.01)
+
+
+@pytest.mark.parametrize("name", ["mariner", "dtmb5512", "dtmb5512_efd"])
+def test_bundled_ships_have_no_errors(name):
+    ship, spec = load_ship(SHIPS / f"{name}.yaml")
+    found = lint(ship, spec)
+    for f in found:
+        print(name, f.level, f.term, f.value, f.rule)
+    assert not [f for f in found if f.level == "error"]
+
+
+def test_stability_index_sign_agrees_with_linear_roots():
+    """C > 0 exactly when both roots of the linear sway–yaw system M ẋ = D x are negative (seed 000 eqs. 11–18):
+    checked on each bundled hull set, with M and D built from the same declared coefficients."""
+    for name in ("mariner", "dtmb5512", "dtmb5512_efd"):
+        ship, spec = load_ship(SHIPS / f"{name}.yaml")
+        st = linear_stability_index(spec, ship)
+        m, xg = st["m_nd"], st["x_G_nd"]
+        d = spec.derivatives
+        M = np.array([[m - d.get("Yvdot", 0), m * xg - d.get("Yrdot", 0)],
+                      [m * xg - d.get("Nvdot", 0), st["m_nd"] * 0 + ship.I_z / (ship.m / m * ship.L ** 2)
+                       - d.get("Nrdot", 0)]])
+        D = np.array([[d["Yv"], st["Yr_minus_m"]], [d["Nv"], st["Nr_minus_mxg"]]])
+        roots = np.linalg.eigvals(np.linalg.solve(M, D))
+        print(name, "C =", st["C"], "roots", roots)
+        assert (st["C"] > 0) == bool(np.all(roots.real < 0))
+
+
+def test_seed_reproduction_of_stability_index():
+    """Seed thesis Table 4.15 with its own mixed numbers (m' = 0.0058, x_g' = 0.5052): C = 0.00082 to the printed
+    digits. A reproduction of the seed's arithmetic, not a property of the ship (see shared/data/dtmb5512.md)."""
+    m, xg, Yv, Nv, Yr, Nr = 0.0058, 0.5052, -0.3970, -0.1395, -0.1970, -0.0704
+    C = Yv * (Nr - m * xg) - Nv * (Yr - m)
+    assert round(C, 5) == 0.00082
