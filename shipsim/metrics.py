@@ -80,6 +80,30 @@ def interpolate_at(traj: Trajectory, tq: float, k: int) -> dict:
     }
 
 
+def refined_max(t, y, ydot, k: int) -> float:
+    """Maximum of the Hermite interpolant near sample k, the largest sample of y [same units as y].
+
+    Searches the two steps on either side of k by golden-section on the cubic (exact to the interpolant,
+    so the error is of fourth order in the step, not the second order of the largest sample).
+    """
+    best = float(y[k])
+    g = (math.sqrt(5) - 1) / 2
+    for j in (k - 1, k):
+        if j < 0 or j + 1 >= len(t):
+            continue
+        a, b = float(t[j]), float(t[j + 1])
+        f = lambda tq: hermite(a, b, y[j], y[j + 1], ydot[j], ydot[j + 1], tq)
+        lo, hi = a, b
+        for _ in range(80):
+            c, d = hi - g * (hi - lo), lo + g * (hi - lo)
+            if f(c) > f(d):
+                hi = d
+            else:
+                lo = c
+        best = max(best, float(f(0.5 * (lo + hi))))
+    return best
+
+
 def fit_circle(x, y):
     """Least-squares circle through points (Kåsa fit): returns (xc, yc, R) [m]."""
     x = np.asarray(x, float)
@@ -207,9 +231,17 @@ def turning_metrics(traj: Trajectory, k_order: int, L: float, U0: float, side: i
     adv, tr = frame(p90)
     _, td = frame(p180)
     k_end = len(traj.t) if math.isnan(t360) else int(np.searchsorted(traj.t, t360)) + 1
-    window = slice(k_order, k_end)
-    max_adv = float(np.max(along[window])) if k_end > k_order else float("nan")
-    max_tr = float(np.max(side * lat[window])) if k_end > k_order else float("nan")
+    c0, s0 = math.cos(traj.psi[k_order]), math.sin(traj.psi[k_order])
+    xd, yd = traj.xdot, traj.ydot
+    along_dot = xd * c0 + yd * s0
+    lat_dot = side * (-xd * s0 + yd * c0)
+    if k_end > k_order + 1:
+        ka = k_order + int(np.argmax(along[k_order:k_end]))
+        kt = k_order + int(np.argmax(side * lat[k_order:k_end]))
+        max_adv = refined_max(traj.t, along, along_dot, ka)
+        max_tr = refined_max(traj.t, side * lat, lat_dot, kt)
+    else:
+        max_adv = max_tr = float("nan")
 
     # steady phase: the last `steady_window_deg` of heading change in the run
     total = dpsi[-1]

@@ -73,9 +73,9 @@ def turning_table(result, ship):
     """A rich Table of the turning figures, one column pair per run."""
     from rich.table import Table
 
-    title = (f"{ship.meta.get('title') or ship.name} — {result.manoeuvre} "
-             f"(U0 = {ship.U0:.4g} m/s, L = {ship.L:.4g} m, dt = {result.dt_s:.4g} s)")
-    table = Table(title=title, title_justify="left")
+    title = f"{ship.meta.get('title') or ship.name}\n{result.manoeuvre}"
+    caption = f"U0 = {ship.U0:.4g} m/s, L = {ship.L:.4g} m, dt = {result.dt_s:.4g} s"
+    table = Table(title=title, caption=caption, title_justify="left", caption_justify="left")
     table.add_column("Figure")
     runs = [r for r in result.runs if r.metrics is not None]
     for run in runs:

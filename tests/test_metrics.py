@@ -42,8 +42,8 @@ def test_circle_figures(side):
     assert m.advance_m == pytest.approx(R, rel=1e-6)
     assert m.transfer_m == pytest.approx(R, rel=1e-6)
     assert m.tactical_diameter_m == pytest.approx(2 * R, rel=1e-6)
-    assert m.max_advance_m == pytest.approx(R, rel=1e-3)  # sampled maximum
-    assert m.max_transfer_m == pytest.approx(2 * R, rel=1e-3)
+    assert m.max_advance_m == pytest.approx(R, rel=1e-7)  # interpolated between samples
+    assert m.max_transfer_m == pytest.approx(2 * R, rel=1e-7)
     assert m.time_to_90_s == pytest.approx(math.pi / 2 * R / U, rel=1e-9)
     assert m.time_to_180_s == pytest.approx(math.pi * R / U, rel=1e-9)
     assert m.time_to_360_s == pytest.approx(2 * math.pi * R / U, rel=1e-9)

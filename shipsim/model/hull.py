@@ -72,26 +72,45 @@ class PolynomialHull:
 
     def __post_init__(self):
         area = basis_area(self.basis, self.L, self.T)
-        compiled = {"X": [], "Y": [], "N": []}
+        rows = {"X": 0, "Y": 1, "N": 2}
+        # unique monomials, each built from a parent monomial times one variable (one multiply each)
+        monos: dict = {}
+        plan = []  # (parent index or -1, variable index)
+
+        def index_of(exps):
+            if exps in monos:
+                return monos[exps]
+            var = next(k for k, e in enumerate(exps) if e)
+            parent = list(exps)
+            parent[var] -= 1
+            parent = tuple(parent)
+            pidx = -1 if not any(parent) else index_of(parent)
+            plan.append((pidx, var))
+            monos[exps] = len(plan) - 1
+            return monos[exps]
+
+        const = np.zeros(3)
+        entries = []
         for mono, value in self.terms:
             coef = value / mono.factorial if self.factorials == "explicit" else value
-            compiled[mono.force].append((coef, mono.exponents))
-        object.__setattr__(self, "_compiled", {k: tuple(v) for k, v in compiled.items()})
+            if mono.order == 0:
+                const[rows[mono.force]] += coef
+            else:
+                entries.append((index_of(mono.exponents), rows[mono.force], coef))
+        C = np.zeros((3, len(plan)))
+        for k, row, coef in entries:
+            C[row, k] += coef
+        used = [k for k in range(len(plan)) if np.any(C[:, k] != 0.0)]
+        object.__setattr__(self, "_plan", tuple(plan))
+        object.__setattr__(self, "_coefs", tuple((k, C[:, k:k + 1].copy()) for k in used))
+        object.__setattr__(self, "_const", const[:, None])
         object.__setattr__(self, "_area", area)
         object.__setattr__(self, "_sign", 1.0 if self.rudder_sign == "positive_to_starboard" else -1.0)
-        maxexp = [0, 0, 0, 0]
-        for mono, _ in self.terms:
-            maxexp = [max(a, b) for a, b in zip(maxexp, mono.exponents)]
-        object.__setattr__(self, "_maxexp", tuple(maxexp))
 
     @property
     def half_rho_area(self) -> float:
         """½ρ·L·A [kg/m]: multiplied by U² gives the force scale [N]."""
         return 0.5 * self.rho * self._area
-
-    def coefficient(self, name_force: str, exponents: tuple[int, int, int, int]) -> float:
-        """The absorbed-factorial coefficient of one monomial (0 when absent) [-]."""
-        return sum(c for c, e in self._compiled[name_force] if e == tuple(exponents))
 
     def added_mass(self) -> np.ndarray:
         """Dimensional added-mass matrix −[[Xu̇, Xv̇, Xṙ], [Yu̇, …], [Nu̇, …]] [kg, kg·m, kg·m²]."""
@@ -105,27 +124,19 @@ class PolynomialHull:
         return A
 
     def nondimensional(self, kin: Kinematics):
-        """Nondimensional hull forces (X', Y', N') on the file's basis, each of shape (N,) [-]."""
+        """Nondimensional hull forces (X', Y', N') on the file's basis, each of shape (N,) [-].
+
+        A set whose positive δ turns the ship to port gets δ_set = −δ; its forces are already in ship axes.
+        """
         U = kin.U
-        vals = ((kin.u - self.U0) / U, kin.v / U, kin.r * self.L / U, self._sign * kin.delta)
-        powers = []
-        for var, emax in zip(vals, self._maxexp):
-            p = [None, var]
-            for _ in range(2, emax + 1):
-                p.append(p[-1] * var)
-            powers.append(p)
-        out = []
-        for force in ("X", "Y", "N"):
-            acc = np.zeros_like(U)
-            for coef, exps in self._compiled[force]:
-                term = None
-                for p, e in zip(powers, exps):
-                    if e:
-                        term = p[e] if term is None else term * p[e]
-                acc = acc + (coef if term is None else coef * term)
-            out.append(acc)
-        # a set whose positive δ turns to port: its Y, N are already in ship axes; only δ was flipped.
-        return out[0], out[1], out[2]
+        var = ((kin.u - self.U0) / U, kin.v / U, kin.r * (self.L / U), self._sign * kin.delta)
+        monos = []
+        for parent, k in self._plan:
+            monos.append(var[k] if parent < 0 else monos[parent] * var[k])
+        acc = np.broadcast_to(self._const, (3, U.shape[0])).copy()
+        for k, c in self._coefs:  # X, Y and N at once: one (3, N) update per monomial, elementwise
+            acc += c * monos[k]
+        return acc[0], acc[1], acc[2]
 
     def forces(self, kin: Kinematics):
         """Dimensional hull forces X [N], Y [N] and yaw moment N [N·m] about midship."""

@@ -1,0 +1,127 @@
+#!/usr/bin/env python3
+"""Engine benchmark: batched RK4 against a loop of scipy solve_ivp on the same force model, in one run.
+
+Mariner 35° turning circles, 700 s after the order (no approach), default step. Prints
+- time per manoeuvre for N = 1, 100, 1000 (rudder angles spread 5°–35° for N > 1) and the solve_ivp loop
+  (RK45, rtol 1e-6) on the same ship.derivatives, and their ratio;
+- the error of the turning figures against a DOP853 rtol 1e-10 reference, for the engine at its default
+  step, at half and quarter step (observed order), and for RK45 rtol 1e-6.
+The targets (issue 7) are printed beside the figures; nothing here asserts.
+
+Usage: python benchmarks/engine.py [--quick]
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from shipsim import simulate  # noqa: E402
+from shipsim.io import load_ship, parse_manoeuvre  # noqa: E402
+from shipsim.metrics import turning_metrics  # noqa: E402
+from shipsim.model.ship import IDELTA, IPSI, IR, IU, IV, IX, IY  # noqa: E402
+from shipsim.trajectory import Trajectory  # noqa: E402
+
+DURATION = 700.0
+FIGURES = ("advance_m", "transfer_m", "tactical_diameter_m", "max_advance_m", "max_transfer_m",
+           "time_to_90_s", "time_to_180_s", "time_to_360_s", "steady_turning_diameter_m")
+
+
+def manoeuvre(angles, dt=None):
+    return parse_manoeuvre({"type": "turning_circle", "rudder_deg": list(map(float, angles)),
+                            "approach": {"duration_s": 0}, "stop": {"heading_change_deg": 1e6,
+                                                                    "max_duration": {"duration_s": DURATION}},
+                            **({"dt_s": dt} if dt else {})}, name="bench")
+
+
+def engine_run(ship, angles, dt=None):
+    t0 = time.perf_counter()
+    res, ctrl, dt = simulate.integrate_manoeuvre(ship, manoeuvre(angles, dt))
+    return time.perf_counter() - t0, res, dt
+
+
+def ivp_run(ship, angle_deg, method, rtol, atol=1e-9, dense=False):
+    cmd = np.array([math.radians(angle_deg)])
+
+    def f(t, s):
+        return ship.derivatives(s[None, :], cmd, 0.0)[0]
+
+    s0 = np.zeros(7)
+    s0[IU] = ship.U0
+    t0 = time.perf_counter()
+    sol = solve_ivp(f, (0.0, DURATION), s0, method=method, rtol=rtol, atol=atol, dense_output=dense)
+    return time.perf_counter() - t0, sol
+
+
+def figures_from_states(t, S, ship):
+    traj = Trajectory(t=t, x=S[:, IX], y=S[:, IY], psi=S[:, IPSI], u=S[:, IU], v=S[:, IV], r=S[:, IR],
+                      delta=S[:, IDELTA], delta_cmd=np.full(len(t), 1.0))
+    m = turning_metrics(traj, 0, ship.L, ship.U0, side=1)
+    return {k: getattr(m, k) for k in FIGURES}
+
+
+def engine_figures(ship, angle, dt=None):
+    _, res, _ = engine_run(ship, [angle], dt)
+    return figures_from_states(res.t, res.states[:, 0], ship)
+
+
+def ivp_figures(ship, angle, method, rtol, atol):
+    _, sol = ivp_run(ship, angle, method, rtol, atol, dense=True)
+    t = np.arange(0.0, DURATION + 1e-9, 0.05)
+    return figures_from_states(t, sol.sol(t).T, ship)
+
+
+def rel_err(a, ref):
+    return max(abs(a[k] / ref[k] - 1.0) for k in FIGURES if math.isfinite(ref[k]))
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="N = 1 and 100 only, fewer solve_ivp runs")
+    args = ap.parse_args(argv)
+    ship, _ = load_ship(ROOT / "ships" / "mariner.yaml")
+    print(f"Mariner, 35° turning circle, {DURATION:g} s, default step {ship.default_dt():.4f} s "
+          f"({int(DURATION / ship.default_dt())} steps)")
+
+    n_ivp = 5 if args.quick else 20
+    ivp_times = [ivp_run(ship, a, "RK45", 1e-6)[0] for a in np.linspace(5, 35, n_ivp)]
+    t_ivp = float(np.mean(ivp_times))
+    t_single, _, _ = engine_run(ship, [35.0])
+    print(f"\nsolve_ivp RK45 rtol 1e-6 loop: {1e3 * t_ivp:9.2f} ms per manoeuvre (mean of {n_ivp})")
+    print(f"engine N = 1                 : {1e3 * t_single:9.2f} ms per manoeuvre   "
+          f"(target: no slower than solve_ivp; ratio solve_ivp/engine = {t_ivp / t_single:.2f})")
+    sizes = [100] if args.quick else [100, 1000]
+    for n in sizes:
+        dt_run, res, _ = engine_run(ship, np.linspace(5, 35, n))
+        per = dt_run / n
+        print(f"engine N = {n:<5d}             : {1e3 * per:9.3f} ms per manoeuvre   "
+              f"total {dt_run:6.2f} s; {t_ivp / per:6.1f}x faster than the solve_ivp loop "
+              f"(targets at N = 1000: <= 2 ms, >= 30x)")
+
+    print("\nAccuracy of the turning figures (35°) against DOP853 rtol 1e-10 (max relative error over "
+          + ", ".join(FIGURES) + "):")
+    ref = ivp_figures(ship, 35.0, "DOP853", 1e-10, 1e-12)
+    errs = {}
+    for k, scale in ((1, 1.0), (2, 0.5), (4, 0.25)):
+        dt = ship.default_dt() * scale
+        errs[k] = rel_err(engine_figures(ship, 35.0, dt), ref)
+        print(f"  engine dt = {dt:.4f} s : {errs[k]:.3e}" + ("   (target at the default step: <= 1e-5)" if k == 1 else ""))
+    if errs[2] > 0 and errs[4] > 0:
+        print(f"  observed order: {math.log2(errs[1] / errs[2]):.2f} (dt -> dt/2), "
+              f"{math.log2(errs[2] / errs[4]):.2f} (dt/2 -> dt/4)  (RK4: about 4; the rudder-rate kink lowers it)")
+    rk45 = rel_err(ivp_figures(ship, 35.0, "RK45", 1e-6, 1e-9), ref)
+    print(f"  solve_ivp RK45 rtol 1e-6: {rk45:.3e}")
+    print("\nreference figures (DOP853):", {k: round(v, 4) for k, v in ref.items()})
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
