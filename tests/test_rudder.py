@@ -56,7 +56,7 @@ def test_positive_delta_turns_to_starboard():
     assert Y[0] < 0 and N[0] > 0 and X[0] < 0
 
 
-def test_table_4_10_validation(dtmb):
+def test_table_4_10_validation(dtmb, capsys):
     """Seed thesis Table 4.10 (rudder at δ = 0, static drift β, added ΔY', ΔN', LT basis) against the DTMB 5512
     rudder component with γ_R calibrated at β = 10°. Tolerance: ΔY', ΔN' within 40 % at β = 6°, 16°, 20°;
     the lever ΔN'/ΔY' within 10 % at β = 6°–20° except 16°, where the seed's own lever (−0.55) departs from its
@@ -67,7 +67,9 @@ def test_table_4_10_validation(dtmb):
     tab["dY_model"], tab["dN_model"] = dY, dN
     with np.errstate(invalid="ignore", divide="ignore"):  # β = 0: no force, no lever
         tab["lever_seed"], tab["lever_model"] = tab["dN"] / tab["dY"], dN / dY
-    print("\n" + tab.to_string(index=False, float_format=lambda x: f"{x:.5f}"))
+    with capsys.disabled():  # shown in every test run, as the issue asks
+        print("\nSeed Table 4.10 vs rudder component (LT basis):\n"
+              + tab.to_string(index=False, float_format=lambda x: f"{x:.5f}"))
     row = tab.set_index("beta_deg")
     assert row.loc[10, "dY_model"] == pytest.approx(0.00819, rel=2e-3)  # the calibration point
     for b in (6, 16, 20):
