@@ -1,10 +1,15 @@
 """Fixed-step classical Runge–Kutta (RK4) over arrays of states. Knows no ship.
 
-The system is dX/dt = f(t, X, C) for N runs at once (X has shape (N, n)), with controls C (N, m) held
-constant over each step (zero-order hold) and chosen at the start of the step by a controller. After each
-step a stop rule may end runs; a divergence test may end runs with a reason. Ended runs are frozen and no
-longer evaluated; the others go on. Every operation is elementwise over runs, so a batch of N gives the same
-bits as N single runs.
+The system is dX/dt = f(t, X, C, h) for N runs at once (X has shape (N, n)), with controls C (N, m) held
+constant over each step (zero-order hold) and chosen at the start of the step by a controller; h is the
+length of the (sub)step being taken [s], for right-hand sides that model an ideal rate limit per step.
+
+A controller may also locate events inside a step (e.g. a zig-zag execute when the heading reaches its
+trigger): the engine then redoes that run's step in two pieces, up to the event with the old control and on
+from it with the control the event sets, so switching does not wait for the next step. After each step a stop
+rule may end runs; a divergence test may end runs with a reason. Ended runs are frozen and no longer
+evaluated; the others go on. Every operation is elementwise over runs, so a batch of N gives the same bits
+as N single runs.
 """
 from __future__ import annotations
 
@@ -16,8 +21,8 @@ import numpy as np
 OK, STOPPED, DIVERGED, TIME_LIMIT = "ok", "stopped", "diverged", "time_limit"
 
 
-def rk4_step(f: Callable, t: float, X: np.ndarray, h: float) -> np.ndarray:
-    """One classical RK4 step of dX/dt = f(t, X) from t [s] with step h [s]."""
+def rk4_step(f: Callable, t, X: np.ndarray, h) -> np.ndarray:
+    """One classical RK4 step of dX/dt = f(t, X) from t [s] with step h [s] (a scalar, or (N, 1) per run)."""
     k1 = f(t, X)
     k2 = f(t + 0.5 * h, X + (0.5 * h) * k1)
     k3 = f(t + 0.5 * h, X + (0.5 * h) * k2)
@@ -33,6 +38,10 @@ class Controller(Protocol):
 
     def stop(self, t: float, X: np.ndarray, idx: np.ndarray) -> np.ndarray:
         """Boolean mask over ``idx``: runs that have reached their stop rule at time t [s]."""
+
+    # optional:
+    # event_time(t0, X0, t1, X1, idx) -> times in [t0, t1] of an event in the step, NaN where none [s]
+    # on_event(te, Xe, idx) -> controls (len(idx), m) from the event on (and updates the controller's state)
 
 
 @dataclass
@@ -70,7 +79,7 @@ def integrate(f: Callable, X0: np.ndarray, dt: float, n_steps: int, controller: 
     Parameters
     ----------
     f : callable
-        f(t, X, C) -> dX/dt, arrays (k, n) and (k, m) → (k, n).
+        f(t, X, C, h) -> dX/dt, arrays (k, n) and (k, m) → (k, n); h the step being taken [s] (scalar or (k,)).
     X0 : ndarray (N, n)
         Initial states.
     dt : float
@@ -103,6 +112,7 @@ def integrate(f: Callable, X0: np.ndarray, dt: float, n_steps: int, controller: 
     status = np.full(N, TIME_LIMIT, dtype=object)
     reason = np.full(N, "", dtype=object)
     active = idx.copy()
+    has_events = hasattr(controller, "event_time")
     X = X0.copy()
     C = C0
     k = 0
@@ -113,7 +123,17 @@ def integrate(f: Callable, X0: np.ndarray, dt: float, n_steps: int, controller: 
             if k > 0:
                 controls[k] = controls[k - 1]
             controls[k, active] = C
-            Xn = rk4_step(lambda tt, XX: f(tt, XX, C), t[k], X, dt)
+            Xn = rk4_step(lambda tt, XX: f(tt, XX, C, dt), t[k], X, dt)
+            if has_events:
+                te = np.asarray(controller.event_time(t[k], X, t[k + 1], Xn, active), float)
+                hit = np.nonzero(np.isfinite(te))[0]
+                if hit.size:
+                    h1 = te[hit] - t[k]
+                    h2 = t[k + 1] - te[hit]
+                    C1 = C[hit]
+                    Xe = rk4_step(lambda tt, XX: f(tt, XX, C1, h1), t[k], X[hit], h1[:, None])
+                    C2 = np.asarray(controller.on_event(te[hit], Xe, active[hit]), float).reshape(len(hit), m)
+                    Xn[hit] = rk4_step(lambda tt, XX: f(tt, XX, C2, h2), te[hit], Xe, h2[:, None])
             states[k + 1] = states[k]
             states[k + 1, active] = Xn
             last[active] = k + 1

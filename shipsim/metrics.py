@@ -80,13 +80,13 @@ def interpolate_at(traj: Trajectory, tq: float, k: int) -> dict:
     }
 
 
-def refined_max(t, y, ydot, k: int) -> float:
-    """Maximum of the Hermite interpolant near sample k, the largest sample of y [same units as y].
+def refined_max(t, y, ydot, k: int):
+    """Maximum of the Hermite interpolant near sample k, the largest sample of y: (value, time).
 
     Searches the two steps on either side of k by golden-section on the cubic (exact to the interpolant,
     so the error is of fourth order in the step, not the second order of the largest sample).
     """
-    best = float(y[k])
+    best, best_t = float(y[k]), float(t[k])
     g = (math.sqrt(5) - 1) / 2
     for j in (k - 1, k):
         if j < 0 or j + 1 >= len(t):
@@ -100,8 +100,10 @@ def refined_max(t, y, ydot, k: int) -> float:
                 hi = d
             else:
                 lo = c
-        best = max(best, float(f(0.5 * (lo + hi))))
-    return best
+        tm = 0.5 * (lo + hi)
+        if float(f(tm)) > best:
+            best, best_t = float(f(tm)), tm
+    return best, best_t
 
 
 def fit_circle(x, y):
@@ -238,8 +240,8 @@ def turning_metrics(traj: Trajectory, k_order: int, L: float, U0: float, side: i
     if k_end > k_order + 1:
         ka = k_order + int(np.argmax(along[k_order:k_end]))
         kt = k_order + int(np.argmax(side * lat[k_order:k_end]))
-        max_adv = refined_max(traj.t, along, along_dot, ka)
-        max_tr = refined_max(traj.t, side * lat, lat_dot, kt)
+        max_adv = refined_max(traj.t, along, along_dot, ka)[0]
+        max_tr = refined_max(traj.t, side * lat, lat_dot, kt)[0]
     else:
         max_adv = max_tr = float("nan")
 
@@ -279,3 +281,293 @@ def turning_metrics(traj: Trajectory, k_order: int, L: float, U0: float, side: i
         steady_turning_diameter_m=steady["D"], steady_diameter_from_rate_m=steady["Dr"],
         steady_speed_ratio=steady["ratio"], steady_drift_deg=steady["drift"], steady_yaw_rate_deg_s=steady["r"],
         steady_yaw_rate_nd=steady["rnd"], steady_rule=rule, notes=tuple(notes))
+
+
+# --------------------------------------------------------------------------------------------------------
+# Zig-zag
+# --------------------------------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class ZigZagMetrics:
+    """Zig-zag figures of one run (angles in degrees, times in seconds from the first execute).
+
+    Definitions (shared/data/imo.md): executes when the heading deviation from the original heading (at the
+    first execute) reaches ±ψ; overshoot i = the heading's excursion beyond ψ after the (i+1)-th execute;
+    initial turning time = time to the second execute; time to check yaw = second execute to the first heading
+    peak; overshoot width i = how long the heading stays beyond ψ in overshoot i; period = mean time between
+    executes two apart (one full cycle), from the second execute on (the first
+    execute is not at a trigger, so its cycle is shorter).
+    """
+
+    first_side: str
+    rudder_deg: float
+    heading_deg: float
+    L_m: float
+    execute_times_s: tuple
+    execute_positions_m: tuple
+    overshoots_deg: tuple
+    overshoot_times_s: tuple
+    overshoot_widths_s: tuple
+    initial_turning_time_s: float
+    time_to_check_yaw_s: float
+    period_s: float
+    max_yaw_rate_deg_s: float
+    speed_loss: float
+    notes: tuple = field(default_factory=tuple)
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        for key in ("execute_times_s", "execute_positions_m", "overshoots_deg", "overshoot_times_s",
+                    "overshoot_widths_s", "notes"):
+            d[key] = [list(x) if isinstance(x, tuple) else x for x in d[key]]
+        for i, name in enumerate(("first", "second", "third")):
+            d[f"{name}_overshoot_deg"] = self.overshoots_deg[i] if len(self.overshoots_deg) > i else float("nan")
+        return d
+
+
+def _peak_after(traj, y, ydot, start):
+    """Value and time of the first maximum of y after sample ``start`` (y' = ydot), on the Hermite
+    interpolant; NaNs when y is still rising at the end of the run."""
+    down = np.nonzero(ydot[start + 1:] <= 0)[0]
+    if down.size == 0:
+        return float("nan"), float("nan")
+    k = start + 1 + int(down[0])
+    return refined_max(traj.t, y, ydot, k - 1 if y[k - 1] >= y[k] else k)
+
+
+def zigzag_metrics(traj: Trajectory, k_first: int, heading_deg: float, first_side: int, L: float,
+                   U0: float) -> ZigZagMetrics:
+    """Zig-zag figures from a trajectory (pure: executes are re-derived from the heading history).
+
+    Parameters
+    ----------
+    traj : Trajectory
+        The run.
+    k_first : int
+        Sample of the first execute.
+    heading_deg : float
+        Trigger deviation ψ [deg].
+    first_side : int
+        +1 first to starboard, −1 first to port.
+    L, U0 : float
+        Ship length [m] and approach speed [m/s].
+    """
+    trig = math.radians(heading_deg)
+    e = traj.psi - traj.psi[k_first]
+    r = traj.r
+    xd, yd = traj.xdot, traj.ydot
+    t0 = float(traj.t[k_first])
+    times, ks = [t0], [k_first]
+    side = first_side
+    notes = []
+    # executes: alternate crossings of ±ψ
+    while True:
+        tc, k = crossing_time(traj.t, side * e, side * r, trig, start=ks[-1] + (1 if len(ks) > 1 else 0))
+        if k < 0:
+            break
+        times.append(tc)
+        ks.append(k)
+        side = -side
+    positions = []
+    for tc, k in zip(times, ks):
+        if k + 1 < len(traj.t):
+            p = interpolate_at(traj, tc, k)
+            positions.append((p["x"], p["y"]))
+    overs, over_t, widths = [], [], []
+    side = first_side
+    for j in range(1, len(ks)):
+        # after execute j (counter-rudder), the heading keeps swinging toward `side` and peaks
+        y = side * e
+        val, tpk = _peak_after(traj, y, side * r, ks[j])
+        if math.isnan(val):
+            notes.append(f"overshoot after execute {j + 1} not completed in the run")
+            break
+        overs.append(math.degrees(val) - heading_deg)
+        over_t.append(tpk - t0)
+        back, _ = crossing_time(traj.t, -y, -side * r, -trig, start=ks[j] + 1)
+        widths.append(back - times[j] if not math.isnan(back) else float("nan"))
+        side = -side
+    half = [times[j + 2] - times[j] for j in range(1, len(times) - 2)]  # cycles between trigger executes
+    after = slice(k_first, len(traj.t))
+    U = traj.U[after]
+    return ZigZagMetrics(
+        first_side="starboard" if first_side > 0 else "port",
+        rudder_deg=math.degrees(float(abs(traj.delta_cmd[k_first]))), heading_deg=heading_deg, L_m=L,
+        execute_times_s=tuple(t - t0 for t in times), execute_positions_m=tuple(positions),
+        overshoots_deg=tuple(overs), overshoot_times_s=tuple(over_t), overshoot_widths_s=tuple(widths),
+        initial_turning_time_s=(times[1] - t0) if len(times) > 1 else float("nan"),
+        time_to_check_yaw_s=(over_t[0] - (times[1] - t0)) if over_t else float("nan"),
+        period_s=float(np.mean(half)) if half else float("nan"),
+        max_yaw_rate_deg_s=math.degrees(float(np.max(np.abs(r[after])))),
+        speed_loss=1.0 - float(np.min(U)) / U0, notes=tuple(notes))
+
+
+# --------------------------------------------------------------------------------------------------------
+# Initial turning
+# --------------------------------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class InitialTurningMetrics:
+    """Initial turning: when the heading has changed ``heading_change_deg`` from the heading at the order,
+    the track length travelled (what MSC.137(76) 5.3.2 judges: 'distance travelled'), the advance, and the
+    time. Lengths in metres and ship lengths."""
+
+    side: str
+    rudder_deg: float
+    L_m: float
+    heading_change_deg: float
+    time_s: float
+    track_length_m: float
+    advance_m: float
+    notes: tuple = field(default_factory=tuple)
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        d["notes"] = list(self.notes)
+        d["track_length_L"] = self.track_length_m / self.L_m
+        d["advance_L"] = self.advance_m / self.L_m
+        return d
+
+
+def initial_turning_metrics(traj: Trajectory, k_order: int, L: float, side: int,
+                            heading_change_deg: float = 10.0) -> InitialTurningMetrics:
+    """Initial-turning figures. The track length is the trapezoidal integral of the speed over the samples
+    plus the interpolated part of the last step (second order in the step)."""
+    dpsi = side * (traj.psi - traj.psi[k_order])
+    tc, k = crossing_time(traj.t, dpsi, side * traj.r, math.radians(heading_change_deg), start=k_order)
+    notes = []
+    if k < 0 or k + 1 >= len(traj.t):
+        notes.append(f"heading change {heading_change_deg:g} deg not reached")
+        nan = float("nan")
+        return InitialTurningMetrics("starboard" if side > 0 else "port",
+                                     math.degrees(float(traj.delta_cmd[k_order])), L, heading_change_deg,
+                                     nan, nan, nan, tuple(notes))
+    U = traj.U
+    t = traj.t
+    s = float(np.sum(0.5 * (U[k_order + 1:k + 1] + U[k_order:k]) * np.diff(t[k_order:k + 1])))
+    Uc = np.interp(tc, [t[k], t[k + 1]], [U[k], U[k + 1]])
+    s += 0.5 * (U[k] + Uc) * (tc - t[k])
+    p = interpolate_at(traj, tc, k)
+    c0, s0 = math.cos(traj.psi[k_order]), math.sin(traj.psi[k_order])
+    adv = (p["x"] - traj.x[k_order]) * c0 + (p["y"] - traj.y[k_order]) * s0
+    return InitialTurningMetrics("starboard" if side > 0 else "port",
+                                 math.degrees(float(traj.delta_cmd[k_order])), L, heading_change_deg,
+                                 tc - float(t[k_order]), s, adv, tuple(notes))
+
+
+# --------------------------------------------------------------------------------------------------------
+# Spirals and pull-out
+# --------------------------------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class SpiralMetrics:
+    """r'–δ curve of a spiral and its hysteresis loop (width in rudder angle [deg], height in r' [-]).
+
+    ``points`` are dicts with delta_deg, r_nd, r_deg_s, U_m_s, steady (and the pass for a direct spiral). The
+    loop is where the two passes of a direct spiral give yaw rates of opposite sign at the same rudder angle.
+    """
+
+    kind: str
+    points: tuple
+    loop: bool
+    loop_width_deg: float
+    loop_height_nd: float
+    rule: str
+    notes: tuple = field(default_factory=tuple)
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        d["points"] = [dict(p) for p in self.points]
+        d["notes"] = list(self.notes)
+        return d
+
+    def to_pandas(self):
+        import pandas as pd
+
+        return pd.DataFrame(list(self.points))
+
+
+def spiral_turning_point(points) -> int:
+    """Index of the point where a direct spiral's rudder sequence turns back (len(points) if it never does)."""
+    d = np.array([p["delta_deg"] for p in points])
+    step = np.sign(np.diff(d))
+    turn = np.nonzero(step[1:] * step[:-1] < 0)[0]
+    return int(turn[0]) + 1 if turn.size else len(points)
+
+
+def spiral_loop(points, tolerance_nd: float) -> tuple:
+    """(loop, width [deg], height [r']) from direct-spiral points in the order they were run.
+
+    The sequence is split where it turns back; at each rudder angle present in both passes, the yaw rates of
+    the two passes are compared: inside the loop they have opposite signs and differ by more than
+    ``tolerance_nd`` (so the residue of an unfinished decay at δ = 0 is not a loop). The width is the span of
+    such rudder angles (its resolution is the spacing of the sequence), the height the largest difference.
+    """
+    d = np.array([p["delta_deg"] for p in points])
+    r = np.array([p["r_nd"] for p in points])
+    split = spiral_turning_point(points)
+    if split >= len(points) - 1:
+        return False, 0.0, 0.0
+    a = dict(zip(d[:split + 1], r[:split + 1]))
+    b = dict(zip(d[split:], r[split:]))
+    inside = [(x, abs(a[x] - b[x])) for x in a
+              if x in b and a[x] * b[x] < 0 and abs(a[x] - b[x]) > tolerance_nd]
+    if not inside:
+        return False, 0.0, 0.0
+    xs = [x for x, _ in inside]
+    return True, float(max(xs) - min(xs)), float(max(h for _, h in inside))
+
+
+def spiral_metrics(points, kind: str, rule: str, loop_tolerance_nd: float = 0.005) -> SpiralMetrics:
+    """Spiral figures from recorded steady points (direct: in the order run; reverse: one per run)."""
+    notes = tuple(f"not steady at {p['delta_deg']:g} deg" for p in points if not p.get("steady", True))
+    if kind == "direct":
+        split = spiral_turning_point(points)
+        points = [dict(p, **{"pass": "first" if j <= split else "return"}) for j, p in enumerate(points)]
+        loop, w, h = spiral_loop(points, loop_tolerance_nd)
+    else:
+        loop, w, h = False, float("nan"), float("nan")
+    return SpiralMetrics(kind=kind, points=tuple(points), loop=loop, loop_width_deg=w, loop_height_nd=h,
+                         rule=rule, notes=notes)
+
+
+@dataclass(frozen=True)
+class PullOutMetrics:
+    """Pull-out from a steady turn: yaw rate before, residual after, and the decay time constant."""
+
+    side: str
+    rudder_deg: float
+    L_m: float
+    steady_yaw_rate_deg_s: float
+    residual_yaw_rate_deg_s: float
+    residual_yaw_rate_nd: float
+    time_constant_s: float
+    notes: tuple = field(default_factory=tuple)
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        d["notes"] = list(self.notes)
+        return d
+
+
+def pull_out_metrics(traj: Trajectory, k_midship: int, L: float, U0: float, side: int) -> PullOutMetrics:
+    """Pull-out figures: residual = mean r over the last 10 % of the run; time constant from a log-linear fit
+    of |r − r_res| between 80 % and 20 % of its value at the midship order."""
+    r = traj.r
+    n = len(r)
+    tail = slice(max(k_midship, n - max(3, (n - k_midship) // 10)), n)
+    r_res = float(np.mean(r[tail]))
+    r0 = float(r[k_midship])
+    dev = np.abs(r[k_midship:] - r_res)
+    notes = []
+    sel = np.nonzero((dev < 0.8 * abs(r0 - r_res)) & (dev > 0.2 * abs(r0 - r_res)))[0]
+    if sel.size >= 3:
+        tt = traj.t[k_midship:][sel]
+        slope = np.polyfit(tt, np.log(dev[sel]), 1)[0]
+        tau = -1.0 / slope if slope < 0 else float("nan")
+    else:
+        tau = float("nan")
+        notes.append("decay too short to fit a time constant")
+    U = float(traj.U[-1])
+    return PullOutMetrics("starboard" if side > 0 else "port", math.degrees(float(traj.delta_cmd[max(k_midship - 1, 0)])),
+                          L, math.degrees(r0), math.degrees(r_res), r_res * L / U, tau, tuple(notes))

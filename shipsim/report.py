@@ -53,13 +53,15 @@ def run_json(result) -> dict:
     runs = []
     for run in result.runs:
         d = {"run": run.label, "status": run.status}
-        if run.metrics is not None:
+        if run.status == "ok" and run.metrics is not None:
             d.update(run.metrics.to_dict())
-        else:
+        elif run.status != "ok":
             d.update({"reason": run.reason, "diverged_time_s": run.diverged_time,
                       "diverged_state": run.diverged_state})
         runs.append(d)
     head = {"ship": result.ship, "manoeuvre": result.manoeuvre, "type": result.type, "dt_s": result.dt_s}
+    if result.summary is not None:
+        head["spiral"] = result.summary.to_dict()
     if len(runs) == 1:
         return clean_json({**head, **runs[0]})
     return clean_json({**head, "runs": runs})
@@ -96,18 +98,89 @@ def turning_table(result, ship):
     return table
 
 
+# (label, key, unit, format) per manoeuvre type; keys are those of the metrics' to_dict()
+RUN_ROWS = {
+    "initial_turning": [
+        ("Time to 10° heading change", "time_s", "s", "{:.2f}"),
+        ("Track length", "track_length_m", "m", "{:.4g}"), ("Track length", "track_length_L", "L", "{:.3f}"),
+        ("Advance", "advance_m", "m", "{:.4g}"), ("Advance", "advance_L", "L", "{:.3f}")],
+    "zigzag": [
+        ("First overshoot", "first_overshoot_deg", "deg", "{:.2f}"),
+        ("Second overshoot", "second_overshoot_deg", "deg", "{:.2f}"),
+        ("Third overshoot", "third_overshoot_deg", "deg", "{:.2f}"),
+        ("Initial turning time (2nd execute)", "initial_turning_time_s", "s", "{:.2f}"),
+        ("Time to check yaw", "time_to_check_yaw_s", "s", "{:.2f}"),
+        ("Period", "period_s", "s", "{:.2f}"),
+        ("Maximum yaw rate", "max_yaw_rate_deg_s", "deg/s", "{:.3f}"),
+        ("Speed loss 1 − U_min/U0", "speed_loss", "-", "{:.3f}")],
+    "pull_out": [
+        ("Steady yaw rate before", "steady_yaw_rate_deg_s", "deg/s", "{:.4f}"),
+        ("Residual yaw rate", "residual_yaw_rate_deg_s", "deg/s", "{:.4f}"),
+        ("Residual r' = rL/U", "residual_yaw_rate_nd", "-", "{:.4f}"),
+        ("Decay time constant", "time_constant_s", "s", "{:.2f}")],
+}
+
+
+def runs_table(result, ship):
+    """A rich Table of per-run figures for the types in RUN_ROWS, one column per run."""
+    from rich.table import Table
+
+    table = Table(title=f"{ship.meta.get('title') or ship.name}\n{result.manoeuvre}",
+                  caption=f"U0 = {ship.U0:.4g} m/s, L = {ship.L:.4g} m, dt = {result.dt_s:.4g} s",
+                  title_justify="left", caption_justify="left")
+    table.add_column("Figure")
+    table.add_column("unit")
+    runs = [r for r in result.runs if r.metrics is not None]
+    for run in runs:
+        table.add_column(run.label, justify="right")
+    dicts = [r.metrics.to_dict() for r in runs]
+    for label, key, unit, fmt in RUN_ROWS[result.type]:
+        table.add_row(label, unit, *[_fmt(d[key], fmt) for d in dicts])
+    if result.type == "zigzag":
+        for d, run in zip(dicts, runs):
+            table.caption += (f"\n{run.label}: executes at " + ", ".join(f"{t:.2f}" for t in d["execute_times_s"])
+                              + " s; overshoots " + ", ".join(f"{o:.2f}" for o in d["overshoots_deg"]) + " deg")
+    return table
+
+
+def spiral_table(result, ship):
+    """The r'–δ points of a spiral and its loop."""
+    from rich.table import Table
+
+    sm = result.summary
+    loop = (f"loop: width {sm.loop_width_deg:g} deg, height r' {sm.loop_height_nd:.4f}" if sm.loop
+            else "no hysteresis loop")
+    table = Table(title=f"{ship.meta.get('title') or ship.name}\n{result.manoeuvre} ({sm.kind} spiral)",
+                  caption=f"{loop}; {sm.rule}; dt = {result.dt_s:.4g} s", title_justify="left",
+                  caption_justify="left")
+    cols = ["delta_deg", "r_nd", "r_deg_s", "U_m_s", "steady"] + (["pass"] if sm.kind == "direct" else ["r_cmd_nd"])
+    for c in cols:
+        table.add_column(c, justify="right")
+    for p in sm.points:
+        table.add_row(*[(f"{p[c]:.4f}" if isinstance(p[c], float) else str(p[c])) for c in cols])
+    return table
+
+
 def print_run(result, ship, console=None) -> None:
     """Print the figures table, then notes and divergences."""
     from rich.console import Console
 
     console = console or Console()
-    if any(r.metrics is not None for r in result.runs):
+    ok = any(r.status == "ok" for r in result.runs)
+    if ok and result.type == "turning_circle":
         console.print(turning_table(result, ship))
+    elif ok and result.type in RUN_ROWS:
+        console.print(runs_table(result, ship))
+    elif ok and result.summary is not None:
+        console.print(spiral_table(result, ship))
+    for note in getattr(result.summary, "notes", ()):
+        console.print(f"[yellow]note[/] {note}")
     for run in result.runs:
-        if run.metrics is not None:
-            for note in run.metrics.notes:
+        if run.status == "ok":
+            for note in getattr(run.metrics, "notes", ()):
                 console.print(f"[yellow]note[/] {run.label}: {note}")
-            console.print(f"[dim]{run.label}: steady rule — {run.metrics.steady_rule}[/]")
+            if result.type == "turning_circle":
+                console.print(f"[dim]{run.label}: steady rule — {run.metrics.steady_rule}[/]")
         else:
             console.print(f"[bold red]DIVERGED[/] {run.label} at t = {run.diverged_time:.3f} s: {run.reason}")
             console.print(f"  last state: {run.diverged_state}")
@@ -141,6 +214,9 @@ def write_run_files(result, out_dir: Path) -> list[Path]:
     paths = [Path(out_dir) / "timeseries.csv", Path(out_dir) / "metrics.csv"]
     atomic_write_text(paths[0], ts.to_csv(index=False, float_format="%.10g"))
     atomic_write_text(paths[1], result.to_pandas().to_csv(index=False, float_format="%.10g"))
+    if result.summary is not None:
+        paths.append(Path(out_dir) / "spiral.csv")
+        atomic_write_text(paths[-1], result.summary.to_pandas().to_csv(index=False, float_format="%.10g"))
     return paths
 
 

@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from shipsim import engine
-from shipsim.metrics import TurningMetrics, turning_metrics
+from shipsim import metrics as mt
 from shipsim.model.ship import IDELTA, IPSI, IR, IU, IV, IX, IY, N_STATE, Ship
 from shipsim.trajectory import Trajectory
 
@@ -26,8 +26,9 @@ class Run:
         Why it diverged ('' when ok).
     trajectory : Trajectory
         Its time history (up to divergence, if any).
-    metrics : TurningMetrics or None
-        Figures (None when diverged).
+    metrics : object or None
+        Figures of the run (TurningMetrics, ZigZagMetrics, …; None when diverged or when the figures belong
+        to the whole manoeuvre, as for a reverse spiral).
     diverged_time : float or None
         Time of divergence [s].
     diverged_state : dict or None
@@ -38,7 +39,7 @@ class Run:
     status: str
     reason: str
     trajectory: Trajectory
-    metrics: TurningMetrics | None
+    metrics: object | None
     k_order: int
     diverged_time: float | None = None
     diverged_state: dict | None = None
@@ -53,6 +54,7 @@ class ManoeuvreResult:
     type: str
     dt_s: float
     runs: list = field(default_factory=list)
+    summary: object | None = None  # figures of the whole manoeuvre (spirals)
 
     @property
     def diverged(self) -> bool:
@@ -67,9 +69,11 @@ class ManoeuvreResult:
             row = {"ship": self.ship, "manoeuvre": self.manoeuvre, "run": run.label, "dt_s": self.dt_s,
                    "status": run.status, "reason": run.reason}
             if run.metrics is not None:
-                d = run.metrics.to_dict()
-                d["notes"] = "; ".join(d["notes"])
-                row.update(d)
+                for key, val in run.metrics.to_dict().items():
+                    if isinstance(val, (list, tuple)):  # lists (executes, overshoots, notes) as one cell
+                        val = "; ".join(str(tuple(round(x, 6) for x in v)) if isinstance(v, (list, tuple))
+                                        else (f"{v:.6g}" if isinstance(v, float) else str(v)) for v in val)
+                    row[key] = val
             rows.append(row)
         return pd.DataFrame(rows)
 
@@ -94,6 +98,15 @@ class _WithRudderStart:
     def stop(self, t, X, idx):
         return self.ctrl.stop(t, X, idx)
 
+    def __getattr__(self, name):  # event_time, when the manoeuvre has events
+        if name == "event_time" and hasattr(self.ctrl, "event_time"):
+            return self.ctrl.event_time
+        raise AttributeError(name)
+
+    def on_event(self, te, Xe, idx):
+        cmd = np.asarray(self.ctrl.on_event(te, Xe, idx), float).reshape(len(idx))
+        return np.column_stack([cmd, Xe[:, IDELTA]])
+
 
 def integrate_manoeuvre(ship: Ship, manoeuvre, dt: float | None = None, X0: np.ndarray | None = None):
     """Run the engine for every run of ``manoeuvre`` at once; return (EngineResult, controller, dt)."""
@@ -105,11 +118,11 @@ def integrate_manoeuvre(ship: Ship, manoeuvre, dt: float | None = None, X0: np.n
             dt = t_app / math.ceil(t_app / dt - 1e-9)
     dt = dt or manoeuvre.dt_s
     ctrl = manoeuvre.controller(ship.L, ship.U0, dt)
-    n = len(ctrl.deltas)
+    n = len(manoeuvre.labels())
     X0 = initial_states(ship, n) if X0 is None else X0
 
-    def f(t, X, C):
-        return ship.derivatives(X, C[:, 0], dt, C[:, 1])
+    def f(t, X, C, h):
+        return ship.derivatives(X, C[:, 0], h, C[:, 1])
 
     res = engine.integrate(f, X0, dt, manoeuvre.n_steps(ship.L, ship.U0, dt), _WithRudderStart(ctrl),
                            diverged=ship.runaway)
@@ -124,6 +137,43 @@ def trajectory_of(res: engine.EngineResult, i: int) -> Trajectory:
                       r=S[:, IR], delta=S[:, IDELTA], delta_cmd=res.controls[:n, i, 0])
 
 
+def _run_metrics(ship: Ship, manoeuvre, ctrl, traj: Trajectory, i: int):
+    """The figures of run i, by manoeuvre type (None where they belong to the whole manoeuvre)."""
+    kind = manoeuvre.type
+    if kind == "turning_circle":
+        return mt.turning_metrics(traj, ctrl.n_order, ship.L, ship.U0, side=int(np.sign(ctrl.deltas[i])))
+    if kind == "initial_turning":
+        return mt.initial_turning_metrics(traj, ctrl.n_order, ship.L, side=int(np.sign(ctrl.deltas[i])),
+                                          heading_change_deg=manoeuvre.heading_change_deg)
+    if kind == "zigzag":
+        return mt.zigzag_metrics(traj, ctrl.n_order, manoeuvre.heading_deg[i], int(np.sign(ctrl.deltas[i])),
+                                 ship.L, ship.U0)
+    if kind == "pull_out":
+        return mt.pull_out_metrics(traj, ctrl.n_midship, ship.L, ship.U0, side=int(np.sign(ctrl.deltas[i])))
+    return None
+
+
+def _summary(ship: Ship, manoeuvre, ctrl, runs):
+    if manoeuvre.type == "spiral":
+        return mt.spiral_metrics(list(ctrl.points), "direct", manoeuvre.steady.describe(),
+                                 loop_tolerance_nd=10 * manoeuvre.steady.tolerance_nd)
+    if manoeuvre.type == "reverse_spiral":
+        win = manoeuvre.window.seconds(ship.L, ship.U0)
+        pts = []
+        for run in runs:
+            if run.status != "ok":
+                continue
+            tr = run.trajectory
+            sel = tr.t >= tr.t[-1] - win
+            rr = tr.r[sel] * ship.L / tr.U[sel]
+            pts.append({"delta_deg": float(np.degrees(np.mean(tr.delta[sel]))), "r_nd": float(np.mean(rr)),
+                        "r_deg_s": float(np.degrees(np.mean(tr.r[sel]))), "U_m_s": float(np.mean(tr.U[sel])),
+                        "steady": bool(np.ptp(rr) < 1e-3), "r_cmd_nd": float(run.label.split("=")[1])})
+        return mt.spiral_metrics(pts, "reverse", f"P control K = {manoeuvre.gain:g} rad per unit r', mean over "
+                                                 f"the last {manoeuvre.window}")
+    return None
+
+
 def run(ship: Ship, manoeuvre, dt: float | None = None) -> ManoeuvreResult:
     """Simulate a manoeuvre on a ship and measure its figures.
 
@@ -131,22 +181,23 @@ def run(ship: Ship, manoeuvre, dt: float | None = None) -> ManoeuvreResult:
     ----------
     ship : Ship
         The ship.
-    manoeuvre : TurningCircle
-        The manoeuvre spec.
+    manoeuvre : TurningCircle, InitialTurning, ZigZag, DirectSpiral, ReverseSpiral or PullOut
+        The manoeuvre spec; all its runs go through the engine as one batch.
     dt : float, optional
         Step [s]; default the manoeuvre's, else the ship's default rule.
     """
     res, ctrl, dt = integrate_manoeuvre(ship, manoeuvre, dt)
     out = ManoeuvreResult(ship=ship.name, manoeuvre=manoeuvre.name, type=manoeuvre.type, dt_s=dt)
+    k_order = getattr(ctrl, "n_order", 0)
     for i, label in enumerate(manoeuvre.labels()):
         traj = trajectory_of(res, i)
         if res.status[i] == engine.DIVERGED:
             k = res.last[i]
             out.runs.append(Run(label=label, status="diverged", reason=res.reason[i], trajectory=traj,
-                                metrics=None, k_order=ctrl.n_order, diverged_time=float(res.t[k]),
+                                metrics=None, k_order=k_order, diverged_time=float(res.t[k]),
                                 diverged_state=ship.state_dict(res.states[k, i])))
             continue
-        m = turning_metrics(traj, ctrl.n_order, ship.L, ship.U0, side=int(np.sign(ctrl.deltas[i])))
-        out.runs.append(Run(label=label, status="ok", reason="", trajectory=traj, metrics=m,
-                            k_order=ctrl.n_order))
+        out.runs.append(Run(label=label, status="ok", reason="", trajectory=traj,
+                            metrics=_run_metrics(ship, manoeuvre, ctrl, traj, i), k_order=k_order))
+    out.summary = _summary(ship, manoeuvre, ctrl, out.runs)
     return out

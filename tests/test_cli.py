@@ -82,3 +82,31 @@ def test_console_script_installed():
     exe = os.path.join(os.path.dirname(sys.executable), "shipsim")
     out = subprocess.run([exe, "--help"], capture_output=True, text=True, cwd=ROOT, timeout=60)
     assert out.returncode == 0 and "run" in out.stdout and "check" in out.stdout
+
+
+TYPE_KEYS = {
+    "turning_circle_35_stbd": "tactical_diameter_m", "turning_circle_35_port": "tactical_diameter_m",
+    "initial_turning_10": "track_length_m", "zigzag_10_10_stbd": "first_overshoot_deg",
+    "zigzag_10_10_port": "first_overshoot_deg", "zigzag_20_20_stbd": "first_overshoot_deg",
+    "zigzag_20_20_port": "first_overshoot_deg", "pull_out": "residual_yaw_rate_nd",
+    "spiral_direct": "spiral", "spiral_reverse": "spiral"}
+
+
+@pytest.mark.parametrize("ship", ["dtmb5512", "mariner"])
+@pytest.mark.parametrize("man", sorted(TYPE_KEYS))
+def test_every_bundled_manoeuvre_runs(ship, man, capsys):
+    """All six manoeuvre types run from the bundled files on both bundled ships, with their figures in --json."""
+    assert (ROOT / "manoeuvres" / f"{man}.yaml").is_file()
+    rc = main(["run", ship, man, "--json", "--no-files"])
+    obj = json.loads(capsys.readouterr().out)
+    assert rc == 0
+    key = TYPE_KEYS[man]
+    if key == "spiral":
+        assert len(obj["spiral"]["points"]) >= 10 and "loop" in obj["spiral"]
+    else:
+        runs = obj.get("runs", [obj])
+        assert all(r["status"] == "ok" and r[key] is not None for r in runs)
+
+
+def test_every_bundled_manoeuvre_is_tested():
+    assert {p.stem for p in (ROOT / "manoeuvres").glob("*.yaml")} == set(TYPE_KEYS)

@@ -5,7 +5,8 @@ from pathlib import Path
 
 from shipsim.errors import InputError
 from shipsim.io.schema import Section, read_yaml
-from shipsim.manoeuvres import TYPES, Duration, TurningCircle
+from shipsim.manoeuvres import (TYPES, DirectSpiral, Duration, InitialTurning, PullOut, ReverseSpiral,
+                                 SteadyRule, TurningCircle, ZigZag)
 
 
 def _duration(sec: Section, name: str) -> Duration:
@@ -29,6 +30,13 @@ def _angles(sec: Section, name: str, limit: float = 90.0) -> tuple:
     return tuple(vals)
 
 
+def _nonzero_angles(sec: Section, name: str) -> tuple:
+    vals = _angles(sec, name)
+    if any(v == 0 for v in vals):
+        raise sec.error(name, "needs non-zero rudder angles (positive = starboard, negative = port)", list(vals))
+    return vals
+
+
 def parse_manoeuvre(data: dict, source: str = "<manoeuvre>", name: str | None = None):
     """Validate a manoeuvre mapping and return its spec."""
     top = Section(data, source)
@@ -36,19 +44,50 @@ def parse_manoeuvre(data: dict, source: str = "<manoeuvre>", name: str | None = 
     top.string("title", required=False)
     name = name or Path(source).stem
     dt = top.number("dt_s", required=False, gt=0, unit="s")
-    if mtype == "turning_circle":
-        rudder = _angles(top, "rudder_deg")
-        if any(r == 0 for r in rudder):
-            raise top.error("rudder_deg", "a turning circle needs a non-zero rudder angle", list(rudder))
+    if mtype in ("turning_circle", "initial_turning"):
+        rudder = _nonzero_angles(top, "rudder_deg")
         approach = _duration(top, "approach")
         stop = top.section("stop")
         change = stop.number("heading_change_deg", gt=0, unit="deg")
         maxd = _duration(stop, "max_duration")
         stop.finish()
-        spec = TurningCircle(name=name, rudder_deg=rudder, approach=approach, stop_heading_change_deg=change,
-                             max_duration=maxd, dt_s=dt)
-    else:  # pragma: no cover - TYPES and this dispatch grow together
-        raise InputError(f"type {mtype!r} has no parser", source=source, key="type")
+        cls = TurningCircle if mtype == "turning_circle" else InitialTurning
+        kw = {"stop_heading_change_deg": change} if mtype == "turning_circle" else {"heading_change_deg": change}
+        spec = cls(name=name, rudder_deg=rudder, approach=approach, max_duration=maxd, dt_s=dt, **kw)
+    elif mtype == "zigzag":
+        rudder = _nonzero_angles(top, "rudder_deg")
+        raw = top.raw("heading_deg")
+        heading = tuple(top.number_list("heading_deg")) if isinstance(raw, list) else \
+            (top.number("heading_deg", gt=0, le=90, unit="deg"),) * len(rudder)
+        if len(heading) != len(rudder) or any(not 0 < h <= 90 for h in heading):
+            raise top.error("heading_deg", "one trigger angle in (0, 90] deg, or one per rudder angle", raw)
+        approach = _duration(top, "approach")
+        stop = top.section("stop")
+        executes = stop.integer("executes", ge=2)
+        maxd = _duration(stop, "max_duration")
+        stop.finish()
+        spec = ZigZag(name=name, rudder_deg=rudder, heading_deg=heading, approach=approach, executes=executes,
+                      max_duration=maxd, dt_s=dt)
+    elif mtype == "spiral":
+        rudder = _angles(top, "rudder_deg")
+        if len(rudder) < 3:
+            raise top.error("rudder_deg", "a spiral needs a sequence of at least 3 rudder angles", list(rudder))
+        approach = _duration(top, "approach")
+        st = top.section("steady")
+        rule = SteadyRule(window=_duration(st, "window"), tolerance_nd=st.number("tolerance_nd", gt=0),
+                          min_hold=_duration(st, "min_hold"), max_hold=_duration(st, "max_hold"))
+        st.finish()
+        spec = DirectSpiral(name=name, rudder_deg=rudder, approach=approach, steady=rule, dt_s=dt)
+    elif mtype == "reverse_spiral":
+        rates = top.number_list("yaw_rate_nd")
+        if any(abs(r) > 2 for r in rates):
+            raise top.error("yaw_rate_nd", "commanded r' = rL/U0 must lie within ±2", rates)
+        spec = ReverseSpiral(name=name, yaw_rate_nd=tuple(rates), gain=top.number("gain", gt=0),
+                             hold=_duration(top, "hold"), window=_duration(top, "window"), dt_s=dt)
+    else:  # pull_out
+        rudder = _nonzero_angles(top, "rudder_deg")
+        spec = PullOut(name=name, rudder_deg=rudder, approach=_duration(top, "approach"),
+                       turn=_duration(top, "turn"), after=_duration(top, "after"), dt_s=dt)
     top.finish()
     return spec
 

@@ -93,3 +93,41 @@ class TurningController:
             return np.zeros(len(idx), bool)
         change = self.sign[idx] * (X[:, IPSI] - self.psi_order[idx])
         return change >= self.stop_change
+
+
+@dataclass(frozen=True)
+class InitialTurning:
+    """Initial turning ability (MSC.137(76) 5.3.2): 10° rudder, run until the heading has changed 10°
+    (a margin beyond, so the crossing is interpolated). One run per rudder angle.
+
+    Parameters
+    ----------
+    name : str
+        Identifier.
+    rudder_deg : tuple of float
+        Rudder angles, positive = starboard [deg] (the standard: ±10).
+    heading_change_deg : float
+        Heading change at which the figures are taken [deg] (the standard: 10).
+    approach : Duration
+        Straight run at zero rudder before the order.
+    max_duration : Duration
+        Time limit after the order.
+    dt_s : float or None
+        Step [s].
+    """
+
+    name: str
+    rudder_deg: tuple
+    heading_change_deg: float
+    approach: Duration
+    max_duration: Duration
+    dt_s: float | None = None
+    type: str = "initial_turning"
+
+    def controller(self, L: float, U0: float, dt: float) -> TurningController:
+        n_order = int(round(self.approach.seconds(L, U0) / dt))
+        return TurningController(np.radians(np.asarray(self.rudder_deg, float)), n_order, dt,
+                                 math.radians(self.heading_change_deg + 2.0))
+
+    n_steps = TurningCircle.n_steps
+    labels = TurningCircle.labels
