@@ -108,6 +108,51 @@ def check(ship: str = typer.Argument(..., help="Ship file, or a bundled ship nam
     raise typer.Exit(EXIT_OK)
 
 
+@app.command("imo-check")
+def imo_check(ships: List[str] = typer.Argument(..., help="Ship files or bundled names (several allowed)."),
+              speed: Optional[float] = typer.Option(None, "--speed", help="Test speed at the ship's scale [m/s]."),
+              scale: Optional[float] = typer.Option(None, "--scale", help="Scale ratio λ (full scale = L·λ, V·√λ)."),
+              as_json: bool = typer.Option(False, "--json", help="Verdicts as JSON on stdout."),
+              junit: Optional[Path] = typer.Option(None, "--junit", help="Write a JUnit XML report here."),
+              out: Optional[Path] = typer.Option(None, "--out", help="Write the runs' CSV files under this folder."),
+              dt: Optional[float] = typer.Option(None, "--dt", help="Integration step [s].")):
+    """Judge ships against the IMO MSC.137(76) manoeuvring standards (both sides). Exit 0 pass, 1 fail,
+    2 bad input, 3 a manoeuvre diverged; with several ships, the worst."""
+    from shipsim import report, trials
+    from shipsim.io import load_ship
+
+    for name, val in (("--speed", speed), ("--scale", scale), ("--dt", dt)):
+        if val is not None and not val > 0:
+            _fail(InputError("must be positive", source=name, value=val))
+    if scale is not None and scale < 1:
+        _fail(InputError("must be >= 1 (model scale λ: full-scale length = λ·L)", source="--scale", value=scale))
+    try:
+        loaded = [load_ship(_resolve(s, "ships"))[0] for s in ships]
+    except InputError as exc:
+        _fail(exc)
+    reports = [trials.imo_check(sh, speed=speed, scale=scale, dt=dt) for sh in loaded]
+    if as_json:
+        obj = [r.to_dict() for r in reports]
+        report.print_json(report.clean_json(obj[0] if len(obj) == 1 else {"ships": obj}))
+    else:
+        con = _console()
+        for rep in reports:
+            report.print_imo(rep, con)
+        if len(reports) > 1:
+            con.print("summary: " + ", ".join(
+                f"{r.ship} {'DIVERGED' if r.diverged else ('PASS' if r.passed else 'FAIL')}" for r in reports))
+    if junit is not None:
+        report.atomic_write_text(junit, trials.junit_xml(reports))
+    if out is not None:
+        for rep in reports:
+            for res in rep.manoeuvres:
+                if not res.diverged:
+                    report.write_run_files(res, out / rep.ship / res.manoeuvre)
+            report.atomic_write_text(out / rep.ship / "imo.csv", rep.to_pandas().to_csv(index=False))
+    codes = [EXIT_DIVERGED if r.diverged else (EXIT_OK if r.passed else EXIT_FAIL) for r in reports]
+    raise typer.Exit(max(codes))
+
+
 @app.command()
 def estimate(L: float = typer.Option(..., "--L", help="Length between perpendiculars [m]."),
              B: float = typer.Option(..., "--B", help="Beam [m]."),

@@ -237,3 +237,33 @@ def print_findings(ship, findings, console=None) -> None:
     n_err = sum(f.level == "error" for f in findings)
     n_warn = sum(f.level == "warning" for f in findings)
     console.print(f"{n_err} error(s), {n_warn} warning(s)")
+
+
+def print_imo(rep, console=None) -> None:
+    """The imo-check table (criterion, side, value, limit, margin, verdict), then the warnings."""
+    from rich.console import Console
+    from rich.table import Table
+
+    console = console or Console()
+    scale = f"λ = {rep.scale_ratio:g}" if rep.scale_ratio else "no scale ratio: as given"
+    table = Table(title=f"MSC.137(76) — {rep.ship}", title_justify="left", caption_justify="left",
+                  caption=(f"test speed {rep.test_speed_m_s:.4g} m/s ({rep.speed_source}); {scale}; full scale "
+                           f"L = {rep.L_full_m:.4g} m, V = {rep.V_full_m_s:.4g} m/s, L/V = {rep.L_over_V_s:.3g} s; "
+                           f"turning circle at {rep.rudder_deg:g}°"))
+    for col in ("criterion", "side", "value", "limit", "margin", "verdict", "paragraph"):
+        table.add_column(col, justify="right" if col in ("value", "limit", "margin") else "left")
+    style = {"pass": "green", "FAIL": "bold red", "not assessed": "yellow"}
+    for r in rep.results:
+        u = f" {r.unit}"
+        table.add_row(r.title, r.side, "—" if r.value is None else f"{r.value:.3f}{u}",
+                      "—" if r.limit is None else f"{r.limit:.3f}{u}",
+                      "—" if r.margin is None else f"{r.margin:+.3f}", f"[{style[r.verdict]}]{r.verdict}[/]",
+                      r.paragraph)
+    console.print(table)
+    for r in rep.results:
+        if r.reason:
+            console.print(f"[yellow]{r.criterion} ({r.side})[/]: {r.reason}")
+    for w in rep.warnings:
+        console.print(f"[yellow]warning[/] {w}")
+    verdict = "DIVERGED" if rep.diverged else ("PASS" if rep.passed else "FAIL")
+    console.print(f"[bold]{rep.ship}: {verdict}[/]")

@@ -108,24 +108,32 @@ class _WithRudderStart:
         return np.column_stack([cmd, Xe[:, IDELTA]])
 
 
-def integrate_manoeuvre(ship: Ship, manoeuvre, dt: float | None = None, X0: np.ndarray | None = None):
-    """Run the engine for every run of ``manoeuvre`` at once; return (EngineResult, controller, dt)."""
-    if dt is None and manoeuvre.dt_s is None:
-        # the default step, shortened so that the rudder order falls exactly on a step
-        dt = ship.default_dt()
-        t_app = manoeuvre.approach.seconds(ship.L, ship.U0)
-        if t_app > 0:
-            dt = t_app / math.ceil(t_app / dt - 1e-9)
-    dt = dt or manoeuvre.dt_s
-    ctrl = manoeuvre.controller(ship.L, ship.U0, dt)
-    n = len(manoeuvre.labels())
-    X0 = initial_states(ship, n) if X0 is None else X0
+def choose_dt(ship: Ship, manoeuvre, dt: float | None = None) -> float:
+    """The step [s]: as given, else the manoeuvre's, else the ship's default rule shortened so that the
+    rudder order falls exactly on a step."""
+    if dt is not None:
+        return dt
+    if manoeuvre.dt_s is not None:
+        return manoeuvre.dt_s
+    dt = ship.default_dt()
+    t_app = manoeuvre.approach.seconds(ship.L, ship.U0)
+    return t_app / math.ceil(t_app / dt - 1e-9) if t_app > 0 else dt
+
+
+def _integrate(ship: Ship, ctrl, n_runs: int, n_steps: int, dt: float, X0=None):
+    X0 = initial_states(ship, n_runs) if X0 is None else X0
 
     def f(t, X, C, h):
         return ship.derivatives(X, C[:, 0], h, C[:, 1])
 
-    res = engine.integrate(f, X0, dt, manoeuvre.n_steps(ship.L, ship.U0, dt), _WithRudderStart(ctrl),
-                           diverged=ship.runaway)
+    return engine.integrate(f, X0, dt, n_steps, _WithRudderStart(ctrl), diverged=ship.runaway)
+
+
+def integrate_manoeuvre(ship: Ship, manoeuvre, dt: float | None = None, X0: np.ndarray | None = None):
+    """Run the engine for every run of ``manoeuvre`` at once; return (EngineResult, controller, dt)."""
+    dt = choose_dt(ship, manoeuvre, dt)
+    ctrl = manoeuvre.controller(ship.L, ship.U0, dt)
+    res = _integrate(ship, ctrl, len(manoeuvre.labels()), manoeuvre.n_steps(ship.L, ship.U0, dt), dt, X0)
     return res, ctrl, dt
 
 
@@ -174,6 +182,44 @@ def _summary(ship: Ship, manoeuvre, ctrl, runs):
     return None
 
 
+def _results(ship: Ship, manoeuvre, ctrl, res: engine.EngineResult, dt: float, first: int = 0) -> ManoeuvreResult:
+    """Figures of the runs first … first + len(labels) of an engine result, as one manoeuvre's result."""
+    out = ManoeuvreResult(ship=ship.name, manoeuvre=manoeuvre.name, type=manoeuvre.type, dt_s=dt)
+    k_order = getattr(ctrl, "n_order", 0)
+    for i, label in enumerate(manoeuvre.labels()):
+        g = first + i
+        traj = trajectory_of(res, g)
+        if res.status[g] == engine.DIVERGED:
+            k = res.last[g]
+            out.runs.append(Run(label=label, status="diverged", reason=res.reason[g], trajectory=traj,
+                                metrics=None, k_order=k_order, diverged_time=float(res.t[k]),
+                                diverged_state=ship.state_dict(res.states[k, g])))
+            continue
+        out.runs.append(Run(label=label, status="ok", reason="", trajectory=traj,
+                            metrics=_run_metrics(ship, manoeuvre, ctrl, traj, i), k_order=k_order))
+    out.summary = _summary(ship, manoeuvre, ctrl, out.runs)
+    return out
+
+
+def run_many(ship: Ship, manoeuvres, dt: float | None = None) -> list:
+    """Several manoeuvres on one ship integrated as ONE batch (one engine call); a result per manoeuvre.
+
+    The step is that of the first manoeuvre (see :func:`choose_dt`); all must be able to share it.
+    """
+    from shipsim.manoeuvres.base import CompositeController
+
+    dt = choose_dt(ship, manoeuvres[0], dt)
+    ctrls = [m.controller(ship.L, ship.U0, dt) for m in manoeuvres]
+    sizes = [len(m.labels()) for m in manoeuvres]
+    comp = CompositeController(list(zip(ctrls, sizes)))
+    res = _integrate(ship, comp, comp.n, max(m.n_steps(ship.L, ship.U0, dt) for m in manoeuvres), dt)
+    out, first = [], 0
+    for m, c, n in zip(manoeuvres, ctrls, sizes):
+        out.append(_results(ship, m, c, res, dt, first))
+        first += n
+    return out
+
+
 def run(ship: Ship, manoeuvre, dt: float | None = None) -> ManoeuvreResult:
     """Simulate a manoeuvre on a ship and measure its figures.
 
@@ -187,17 +233,4 @@ def run(ship: Ship, manoeuvre, dt: float | None = None) -> ManoeuvreResult:
         Step [s]; default the manoeuvre's, else the ship's default rule.
     """
     res, ctrl, dt = integrate_manoeuvre(ship, manoeuvre, dt)
-    out = ManoeuvreResult(ship=ship.name, manoeuvre=manoeuvre.name, type=manoeuvre.type, dt_s=dt)
-    k_order = getattr(ctrl, "n_order", 0)
-    for i, label in enumerate(manoeuvre.labels()):
-        traj = trajectory_of(res, i)
-        if res.status[i] == engine.DIVERGED:
-            k = res.last[i]
-            out.runs.append(Run(label=label, status="diverged", reason=res.reason[i], trajectory=traj,
-                                metrics=None, k_order=k_order, diverged_time=float(res.t[k]),
-                                diverged_state=ship.state_dict(res.states[k, i])))
-            continue
-        out.runs.append(Run(label=label, status="ok", reason="", trajectory=traj,
-                            metrics=_run_metrics(ship, manoeuvre, ctrl, traj, i), k_order=k_order))
-    out.summary = _summary(ship, manoeuvre, ctrl, out.runs)
-    return out
+    return _results(ship, manoeuvre, ctrl, res, dt)

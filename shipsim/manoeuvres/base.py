@@ -25,3 +25,63 @@ class Duration:
 
     def __str__(self) -> str:
         return f"{self.value:g} s" if self.unit == "s" else f"{self.value:g} L/U0"
+
+
+class CompositeController:
+    """Several manoeuvres' controllers as one, so different manoeuvres integrate as one batch.
+
+    Run i of the batch belongs to the sub-controller whose block [offset, offset + size) holds i; each
+    sub-controller sees its own local run indices.
+
+    Parameters
+    ----------
+    parts : list of (controller, size)
+        The controllers and how many runs each has, in batch order.
+    """
+
+    def __init__(self, parts):
+        self.parts = []
+        off = 0
+        for ctrl, size in parts:
+            self.parts.append((ctrl, off, size))
+            off += size
+        self.n = off
+
+    def _split(self, idx):
+        for ctrl, off, size in self.parts:
+            mask = (idx >= off) & (idx < off + size)
+            if mask.any():
+                yield ctrl, mask, idx[mask] - off
+
+    def controls(self, t, X, idx):
+        import numpy as np
+
+        out = np.zeros(len(idx))
+        for ctrl, mask, local in self._split(idx):
+            out[mask] = np.asarray(ctrl.controls(t, X[mask], local), float).reshape(-1)
+        return out
+
+    def stop(self, t, X, idx):
+        import numpy as np
+
+        out = np.zeros(len(idx), bool)
+        for ctrl, mask, local in self._split(idx):
+            out[mask] = ctrl.stop(t, X[mask], local)
+        return out
+
+    def event_time(self, t0, X0, t1, X1, idx):
+        import numpy as np
+
+        out = np.full(len(idx), np.nan)
+        for ctrl, mask, local in self._split(idx):
+            if hasattr(ctrl, "event_time"):
+                out[mask] = ctrl.event_time(t0, X0[mask], t1, X1[mask], local)
+        return out
+
+    def on_event(self, te, Xe, idx):
+        import numpy as np
+
+        out = np.zeros(len(idx))
+        for ctrl, mask, local in self._split(idx):
+            out[mask] = np.asarray(ctrl.on_event(te[mask], Xe[mask], local), float).reshape(-1)
+        return out

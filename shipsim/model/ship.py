@@ -126,6 +126,17 @@ class Ship:
         """
         return min(self.time_scale / 50.0, (self.gear.max_angle / self.gear.max_rate) / 15.0)
 
+    def with_speed(self, U0: float) -> "Ship":
+        """The same ship approaching at U0 [m/s]: the derivatives are taken to hold at the new speed (the
+        hull's u' is measured from it, as for a propeller set for that speed)."""
+        import dataclasses
+
+        from shipsim.model.hull import PolynomialHull
+
+        comps = tuple(dataclasses.replace(c, U0=U0) if isinstance(c, PolynomialHull) else c
+                      for c in self.components)
+        return dataclasses.replace(self, U0=U0, components=comps)
+
     def kinematics(self, X: np.ndarray) -> Kinematics:
         u, v = X[:, IU], X[:, IV]
         return Kinematics(u=u, v=v, r=X[:, IR], delta=X[:, IDELTA], U=np.sqrt(u * u + v * v))

@@ -1,0 +1,186 @@
+"""The standard manoeuvres of MSC.137(76) on one ship, run as one batch, and their verdict.
+
+Orchestrator: builds the manoeuvres, runs them through :func:`shipsim.simulate.run_many` (one engine call),
+extracts the figures the criteria need and judges them with :mod:`shipsim.imo`.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from shipsim import imo, simulate
+from shipsim.manoeuvres import Duration, InitialTurning, TurningCircle, ZigZag
+from shipsim.model.ship import Ship
+
+APPROACH = Duration(5.0, "L")
+
+
+@dataclass
+class ImoReport:
+    """Result of an IMO check of one ship.
+
+    Attributes
+    ----------
+    ship : str
+        Ship identifier.
+    test_speed_m_s : float
+        Approach speed of the trials (model scale when the ship is a model) [m/s].
+    speed_source : str
+        'ship file' or '--speed'.
+    scale_ratio : float or None
+        λ used for full scale (None: judged as given).
+    L_full_m, V_full_m_s, L_over_V_s : float
+        Full-scale length [m], speed [m/s] and L/V [s].
+    rudder_deg : float
+        Turning-circle rudder angle used [deg].
+    results : list of CriterionResult
+    warnings : list of str
+    manoeuvres : list of ManoeuvreResult
+        The runs, for the files under --out.
+    """
+
+    ship: str
+    test_speed_m_s: float
+    speed_source: str
+    scale_ratio: float | None
+    L_full_m: float
+    V_full_m_s: float
+    L_over_V_s: float
+    rudder_deg: float
+    results: list = field(default_factory=list)
+    warnings: list = field(default_factory=list)
+    manoeuvres: list = field(default_factory=list)
+
+    @property
+    def diverged(self) -> bool:
+        return any(m.diverged for m in self.manoeuvres)
+
+    @property
+    def passed(self) -> bool:
+        return all(r.passed is not False for r in self.results)
+
+    def to_dict(self) -> dict:
+        return {"ship": self.ship, "test_speed_m_s": self.test_speed_m_s, "speed_source": self.speed_source,
+                "scale_ratio": self.scale_ratio, "L_full_m": self.L_full_m, "V_full_m_s": self.V_full_m_s,
+                "L_over_V_s": self.L_over_V_s, "turning_rudder_deg": self.rudder_deg,
+                "verdict": "diverged" if self.diverged else ("pass" if self.passed else "fail"),
+                "criteria": [r.to_dict() for r in self.results], "warnings": list(self.warnings)}
+
+    def to_pandas(self):
+        import pandas as pd
+
+        return pd.DataFrame([r.to_dict() for r in self.results])
+
+
+def standard_manoeuvres(rudder_deg: float) -> list:
+    """Turning circles (±rudder), initial turning (±10°), 10/10 and 20/20 zig-zags (both first sides)."""
+    return [
+        TurningCircle("imo_turning_circle", (rudder_deg, -rudder_deg), APPROACH, 370.0, Duration(150.0, "L")),
+        InitialTurning("imo_initial_turning", (10.0, -10.0), 10.0, APPROACH, Duration(30.0, "L")),
+        ZigZag("imo_zigzag_10_10", (10.0, -10.0), (10.0, 10.0), APPROACH, 3, Duration(150.0, "L")),
+        ZigZag("imo_zigzag_20_20", (20.0, -20.0), (20.0, 20.0), APPROACH, 2, Duration(150.0, "L")),
+    ]
+
+
+def _by_side(result, getter, notes, key):
+    out = {}
+    for run in result.runs:
+        side = "starboard" if ("starboard" in run.label) else "port"
+        if run.metrics is None:
+            out[side] = float("nan")
+            notes[(key, side)] = f"{result.manoeuvre} diverged: {run.reason}"
+            continue
+        val = getter(run.metrics)
+        out[side] = val
+        if val is None or not math.isfinite(val):
+            notes[(key, side)] = "; ".join(run.metrics.notes) or "figure not reached in the run"
+    return out
+
+
+def imo_check(ship: Ship, speed: float | None = None, scale: float | None = None,
+              dt: float | None = None) -> ImoReport:
+    """Run the MSC.137(76) manoeuvres on ``ship`` as one batch and judge every criterion on both sides.
+
+    Parameters
+    ----------
+    ship : Ship
+        The ship (model or full scale).
+    speed : float, optional
+        Test speed at the ship's own scale [m/s]; default its approach speed.
+    scale : float, optional
+        Scale ratio λ (overrides the file's); full scale is L·λ, V·√λ (Froude).
+    dt : float, optional
+        Step [s].
+    """
+    warnings = []
+    src = "ship file"
+    if speed is not None:
+        warnings.append(f"test speed {speed:g} m/s given instead of the file's {ship.U0:g} m/s; the derivatives are "
+                        "taken to hold at it")
+        ship = ship.with_speed(speed)
+        src = "--speed"
+    lam = scale if scale is not None else ship.scale_ratio
+    L_full = ship.L * (lam or 1.0)
+    V_full = ship.U0 * math.sqrt(lam or 1.0)
+    LV = L_full / V_full
+    rudder = min(35.0, round(math.degrees(ship.gear.max_angle), 9))
+    if rudder < 35.0:
+        warnings.append(f"turning circle at the ship's maximum rudder {rudder:g}° (less than 35°)")
+    if lam is None and L_full < 100.0:
+        warnings.append(f"no scale ratio: judged as given, and L = {L_full:g} m is below 100 m")
+    if L_full < 100.0 and ship.meta.get("ship_type") not in ("chemical_tanker", "gas_carrier"):
+        warnings.append(f"full-scale length {L_full:.1f} m is below 100 m: MSC.137(76) applies to ships of 100 m "
+                        "and over (and to chemical tankers and gas carriers of any length)")
+    rate_full = math.degrees(ship.gear.max_rate) / math.sqrt(lam or 1.0)
+    if rate_full < imo.SOLAS_RATE_DEG_S:
+        warnings.append(f"rudder rate {rate_full:.2f} °/s at full scale is below the SOLAS II-1/29 average "
+                        f"{imo.SOLAS_RATE_DEG_S} °/s")
+    mans = standard_manoeuvres(rudder)
+    tc, it, z10, z20 = simulate.run_many(ship, mans, dt=dt)
+    notes: dict = {}
+    L = ship.L
+    fig = imo.TrialFigures(
+        L_over_V=LV,
+        advance_L=_by_side(tc, lambda m: m.advance_m / L, notes, "advance_L"),
+        tactical_diameter_L=_by_side(tc, lambda m: m.tactical_diameter_m / L, notes, "tactical_diameter_L"),
+        initial_turning_L=_by_side(it, lambda m: m.track_length_m / L, notes, "initial_turning_L"),
+        zz10_first_deg=_by_side(z10, lambda m: m.to_dict()["first_overshoot_deg"], notes, "zz10_first_deg"),
+        zz10_second_deg=_by_side(z10, lambda m: m.to_dict()["second_overshoot_deg"], notes, "zz10_second_deg"),
+        zz20_first_deg=_by_side(z20, lambda m: m.to_dict()["first_overshoot_deg"], notes, "zz20_first_deg"),
+        notes=notes)
+    for (key, side), why in notes.items():
+        warnings.append(f"{key} ({side}): {why}")
+    return ImoReport(ship=ship.name, test_speed_m_s=ship.U0, speed_source=src, scale_ratio=lam, L_full_m=L_full,
+                     V_full_m_s=V_full, L_over_V_s=LV, rudder_deg=rudder, results=imo.judge(fig),
+                     warnings=warnings, manoeuvres=[tc, it, z10, z20])
+
+
+def junit_xml(reports) -> str:
+    """JUnit XML: one testsuite per ship, one testcase per criterion and side; failures carry value and
+    limit, 'not assessed' is a skipped case."""
+    import xml.etree.ElementTree as ET
+
+    root = ET.Element("testsuites", name="shipsim imo-check")
+    for rep in reports:
+        fails = sum(r.passed is False for r in rep.results)
+        skipped = sum(r.passed is None for r in rep.results)
+        suite = ET.SubElement(root, "testsuite", name=f"imo-check {rep.ship}", tests=str(len(rep.results)),
+                              failures=str(fails), errors="0", skipped=str(skipped))
+        props = ET.SubElement(suite, "properties")
+        for k, v in (("L_over_V_s", f"{rep.L_over_V_s:.4g}"), ("test_speed_m_s", f"{rep.test_speed_m_s:.4g}"),
+                     ("scale_ratio", str(rep.scale_ratio))):
+            ET.SubElement(props, "property", name=k, value=v)
+        for r in rep.results:
+            case = ET.SubElement(suite, "testcase", classname=f"shipsim.imo.{rep.ship}",
+                                 name=f"{r.criterion} ({r.side})")
+            if r.passed is None:
+                ET.SubElement(case, "skipped", message=r.reason)
+            elif not r.passed:
+                val = "none" if r.value is None else f"{r.value:.4g} {r.unit}"
+                f = ET.SubElement(case, "failure", message=f"{r.title}: value {val} > limit {r.limit:.4g} {r.unit}"
+                                  + (f" ({r.reason})" if r.reason else ""), type="criterion")
+                f.text = f"{r.paragraph}: {r.title}, {r.side}: value {val}, limit {r.limit:.4g} {r.unit}. {r.reason}"
+        if rep.warnings:
+            ET.SubElement(suite, "system-out").text = "\n".join(f"warning: {w}" for w in rep.warnings)
+    ET.indent(root)
+    return ET.tostring(root, encoding="unicode", xml_declaration=True)
