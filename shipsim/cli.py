@@ -62,7 +62,7 @@ def run(ship: str = typer.Argument(DEFAULT_SHIP, help="Ship file, or a bundled s
     except InputError as exc:
         _fail(exc)
     err = _console(stderr=True)
-    for f in lint_mod.lint(the_ship, spec):
+    for f in (lint_mod.lint(the_ship, spec) if spec is not None else []):
         if f.level in ("error", "warning"):
             err.print(f"[yellow]lint {f.level}[/] {f.term}: {f.reason}")
     result = simulate.run(the_ship, man, dt=dt)
@@ -95,6 +95,8 @@ def check(ship: str = typer.Argument(..., help="Ship file, or a bundled ship nam
         the_ship, spec = load_ship(_resolve(ship, "ships"))
     except InputError as exc:
         _fail(exc)
+    if spec is None:
+        _fail(InputError("is a Nomoto model: it has no derivative set to lint", source=ship))
     findings = lint_mod.lint(the_ship, spec)
     if as_json:
         report.print_json(report.clean_json({"ship": the_ship.name, "findings": [f.to_dict() for f in findings]}))
@@ -105,6 +107,36 @@ def check(ship: str = typer.Argument(..., help="Ship file, or a bundled ship nam
         raise typer.Exit(EXIT_BAD_INPUT)
     if strict and "warning" in levels:
         raise typer.Exit(EXIT_FAIL)
+    raise typer.Exit(EXIT_OK)
+
+
+@app.command()
+def analyze(ship: str = typer.Argument(..., help="Ship file, or a bundled ship name."),
+            as_json: bool = typer.Option(False, "--json", help="All figures as JSON on stdout."),
+            to_nomoto: Optional[Path] = typer.Option(None, "--to-nomoto",
+                                                     help="Write a Nomoto ship file of this ship here."),
+            order: int = typer.Option(2, "--order", help="Order of the --to-nomoto model (1 or 2).")):
+    """Linear analysis at U0: stability (A, B, C, roots, levers), Nomoto K and T, linear steady turning."""
+    from shipsim import analysis, report
+    from shipsim.io import load_ship
+
+    if order not in (1, 2):
+        _fail(InputError("must be 1 or 2", source="--order", value=order))
+    try:
+        the_ship, spec = load_ship(_resolve(ship, "ships"))
+    except InputError as exc:
+        _fail(exc)
+    if spec is None:
+        _fail(InputError("is already a Nomoto model; analyze needs a derivative ship", source=ship))
+    a = analysis.analyze(the_ship, spec)
+    if as_json:
+        report.print_json(report.clean_json(a.to_dict()))
+    else:
+        report.print_analysis(a, _console())
+    if to_nomoto is not None:
+        report.atomic_write_text(to_nomoto, analysis.nomoto_yaml(the_ship, a, order))
+        if not as_json:
+            _console().print(f"[dim]wrote {to_nomoto}[/]")
     raise typer.Exit(EXIT_OK)
 
 

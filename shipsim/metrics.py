@@ -160,6 +160,7 @@ class TurningMetrics:
     steady_yaw_rate_nd: float
     steady_rule: str
     notes: tuple = field(default_factory=tuple)
+    steady_heel_deg: float = float("nan")  # tan θ = V²BG/(gR·GM), when the ship file gives GM and BG
 
     def to_dict(self) -> dict:
         """Flat dict; lengths also in ship lengths (keys ending in ``_L``)."""

@@ -26,6 +26,7 @@ TURNING_EXTRA = [
     ("Steady drift angle", "steady_drift_deg", "deg", "{:.2f}"),
     ("Steady yaw rate", "steady_yaw_rate_deg_s", "deg/s", "{:.3f}"),
     ("Steady yaw rate r' = rL/U", "steady_yaw_rate_nd", "-", "{:.4f}"),
+    ("Steady heel (tan θ = V²BG/gR·GM)", "steady_heel_deg", "deg", "{:.2f}"),
 ]
 
 
@@ -90,6 +91,8 @@ def turning_table(result, ship):
             cells += [_fmt(d[km], "{:.1f}" if ship.L > 20 else "{:.3f}"), _fmt(d[kl])]
         table.add_row(label, *cells)
     for label, key, unit, fmt in TURNING_EXTRA:
+        if key == "steady_heel_deg" and not any(math.isfinite(r.metrics.steady_heel_deg) for r in runs):
+            continue  # the ship file gives no GM/BG
         cells = []
         for run in runs:
             d = run.metrics.to_dict()
@@ -267,3 +270,56 @@ def print_imo(rep, console=None) -> None:
         console.print(f"[yellow]warning[/] {w}")
     verdict = "DIVERGED" if rep.diverged else ("PASS" if rep.passed else "FAIL")
     console.print(f"[bold]{rep.ship}: {verdict}[/]")
+
+
+def print_analysis(a, console=None) -> None:
+    """Tables of the linear analysis: derivatives, stability, Nomoto, linear steady turning."""
+    from rich.console import Console
+    from rich.table import Table
+
+    console = console or Console()
+    t = Table(title=f"Linear analysis — {a.ship} (U0 = {a.U0_m_s:.4g} m/s, basis {a.linear.basis}, "
+                    f"{a.linear.method} linearisation)", title_justify="left")
+    t.add_column("derivative")
+    t.add_column("value", justify="right")
+    if a.analytic is not None:
+        t.add_column("analytic", justify="right")
+    names = {"Xu": "Xu'", "Yv": "Yv'", "Yr": "Yr' − m'", "Yd": "Yδ'", "Nv": "Nv'", "Nr": "Nr' − m'x_G'", "Nd": "Nδ'"}
+    for k, lab in names.items():
+        row = [lab, f"{getattr(a.linear, k):.6g}"]
+        if a.analytic is not None:
+            row.append(f"{getattr(a.analytic, k):.6g}")
+        t.add_row(*row)
+    console.print(t)
+    st, no = a.stability, a.nomoto
+    s = Table(title="Stability (controls fixed) and Nomoto indices", title_justify="left")
+    s.add_column("figure")
+    s.add_column("value", justify="right")
+    s.add_column("unit")
+    roots = ", ".join(f"{complex(r).real:.5g}" + (f"{complex(r).imag:+.4g}j" if complex(r).imag else "")
+                      for r in st.roots_nd)
+    roots_d = ", ".join(f"{complex(r).real:.5g}" for r in st.roots_per_s)
+    verdict = "[green]course stable[/]" if st.stable else "[bold red]course unstable[/]"
+    for lab, val, unit in (("A", f"{st.A:.5g}", "-"), ("B", f"{st.B:.5g}", "-"), ("C", f"{st.C:.5g}", "-"),
+                           ("criterion C > 0", verdict, ""), ("roots σ1, σ2", roots, "(U/L)"),
+                           ("roots σ1, σ2", roots_d, "1/s"), ("lever l_v = Nv'/Yv'", f"{st.l_v:.4f}", "L"),
+                           ("lever l_r = (Nr'−m'x_G')/(Yr'−m')", f"{st.l_r:.4f}", "L"),
+                           ("neutral point (from midship)", f"{st.neutral_point_L:+.4f}", "L"),
+                           ("surge root", f"{st.surge_root_per_s:.5g}", "1/s"),
+                           ("K' / K", f"{no.K_nd:.5g} / {no.K_per_s:.5g}", "- / 1/s"),
+                           ("T1' / T1", f"{no.T1_nd:.5g} / {no.T1_s:.5g}", "- / s"),
+                           ("T2' / T2", f"{no.T2_nd:.5g} / {no.T2_s:.5g}", "- / s"),
+                           ("T3' / T3", f"{no.T3_nd:.5g} / {no.T3_s:.5g}", "- / s"),
+                           ("T' = T1'+T2'−T3' / T", f"{no.T_nd:.5g} / {no.T_s:.5g}", "- / s")):
+        s.add_row(lab, val, unit)
+    console.print(s)
+    tt = Table(title="Linear steady turning" + ("" if st.C > 0 else " — NOT MEANINGFUL (C < 0)"),
+               title_justify="left")
+    for col in ("rudder [deg]", "r'", "r [deg/s]", "v'", "drift [deg]", "diameter [L]", "diameter [m]"):
+        tt.add_column(col, justify="right")
+    for row in a.turning:
+        tt.add_row(f"{row['rudder_deg']:g}", f"{row['r_nd']:.4f}", f"{row['r_deg_s']:.4f}", f"{row['v_nd']:.4f}",
+                   f"{row['drift_deg']:.2f}", f"{row['diameter_L']:.2f}", f"{row['diameter_m']:.4g}")
+    console.print(tt)
+    for n in a.notes:
+        console.print(f"[yellow]note[/] {n}")

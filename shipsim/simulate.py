@@ -1,6 +1,7 @@
 """Orchestrator: a ship and a manoeuvre → the engine → trajectories and figures, as result objects."""
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -80,7 +81,7 @@ class ManoeuvreResult:
 
 def initial_states(ship: Ship, n: int) -> np.ndarray:
     """n copies of the straight-ahead state at the approach speed."""
-    X0 = np.zeros((n, N_STATE))
+    X0 = np.zeros((n, ship.n_state))
     X0[:, IU] = ship.U0
     return X0
 
@@ -149,7 +150,14 @@ def _run_metrics(ship: Ship, manoeuvre, ctrl, traj: Trajectory, i: int):
     """The figures of run i, by manoeuvre type (None where they belong to the whole manoeuvre)."""
     kind = manoeuvre.type
     if kind == "turning_circle":
-        return mt.turning_metrics(traj, ctrl.n_order, ship.L, ship.U0, side=int(np.sign(ctrl.deltas[i])))
+        m = mt.turning_metrics(traj, ctrl.n_order, ship.L, ship.U0, side=int(np.sign(ctrl.deltas[i])))
+        GM, BG = ship.meta.get("GM_m"), ship.meta.get("BG_m")
+        if GM and BG is not None and math.isfinite(m.steady_turning_diameter_m):
+            from shipsim.analysis import steady_heel_deg
+
+            U = m.steady_speed_ratio * ship.U0
+            m = dataclasses.replace(m, steady_heel_deg=steady_heel_deg(U, m.steady_turning_diameter_m / 2, BG, GM))
+        return m
     if kind == "initial_turning":
         return mt.initial_turning_metrics(traj, ctrl.n_order, ship.L, side=int(np.sign(ctrl.deltas[i])),
                                           heading_change_deg=manoeuvre.heading_change_deg)

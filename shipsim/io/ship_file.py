@@ -149,8 +149,61 @@ def parse_cross_flow(sec: Section, L: float, T: float | None, rho: float) -> Cro
     return CrossFlowDrag(stations=tuple(stations), draft=tuple(draft), cd=tuple(cd), mode=mode, rho=rho)
 
 
+def parse_nomoto_ship(data: dict, source: str, name: str | None):
+    """A ship described by Nomoto indices (see :mod:`shipsim.model.nomoto`); returns ``(NomotoShip, None)``."""
+    from shipsim.model.nomoto import NomotoShip
+
+    top = Section(data, source)
+    title = top.string("title")
+    top.raw("sources", required=False)
+    top.raw("notes", required=False)
+    p = top.section("particulars")
+    L = p.number("L_pp_m", gt=0, unit="m")
+    U0 = p.number("U0_m_s", gt=0, unit="m/s")
+    lam = p.number("scale_ratio", required=False, ge=1)
+    kind = p.choice("ship_type", ("general", "chemical_tanker", "gas_carrier", "naval"), required=False,
+                    default="general")
+    _provenance(p)
+    p.finish()
+    gear = _steering_gear(top.section("steering_gear"))
+    n = top.section("nomoto")
+    order = n.integer("order", ge=1)
+    if order not in (1, 2):
+        raise n.error("order", "must be 1 (K, T) or 2 (K, T1, T2, T3)", order)
+    K = n.number("K_per_s", unit="1/s")
+    if order == 1:
+        T1, T2, T3 = n.number("T_s", gt=0, unit="s"), 0.0, 0.0
+    else:
+        T1, T2 = n.number("T1_s", unit="s"), n.number("T2_s", unit="s")
+        T3 = n.number("T3_s", unit="s")
+        if T1 * T2 <= 0:
+            raise n.error("T2_s", "T1·T2 must be positive (a second-order Nomoto model with T1·T2 ≤ 0 has no "
+                                  "realisation here)", T2)
+    _provenance(n)
+    n.finish()
+    top.finish()
+    return NomotoShip(name=name or Path(source).stem, L=L, U0=U0, gear=gear, K=K, T1=T1, T2=T2, T3=T3,
+                      order=order, scale_ratio=lam, meta={"title": title, "ship_type": kind}), None
+
+
+def _steering_gear(sg: Section) -> SteeringGear:
+    max_angle = math.radians(sg.number("max_angle_deg", gt=0, le=90, unit="deg"))
+    max_rate = math.radians(sg.number("max_rate_deg_s", gt=0, unit="deg/s"))
+    sg.raw("time_constant_s", required=False)
+    if "time_constant_s" not in sg.data:
+        raise sg.error("time_constant_s", "is required: a lag time constant [s] > 0, or null for an ideal "
+                                          "rate limiter")
+    tc = sg.data["time_constant_s"]
+    if tc is not None:
+        tc = sg.number("time_constant_s", gt=0, unit="s")
+    _provenance(sg)
+    sg.finish()
+    return SteeringGear(max_angle=max_angle, max_rate=max_rate, time_constant=tc)
+
+
 def parse_ship(data: dict, source: str = "<ship>", name: str | None = None):
-    """Validate a ship mapping; return ``(Ship, HullSpec)``.
+    """Validate a ship mapping; return ``(Ship, HullSpec)`` — or ``(NomotoShip, None)`` for a file with a
+    ``nomoto`` section instead of ``hull``.
 
     Parameters
     ----------
@@ -161,6 +214,8 @@ def parse_ship(data: dict, source: str = "<ship>", name: str | None = None):
     name : str, optional
         Identifier (default: the file stem).
     """
+    if isinstance(data, dict) and "nomoto" in data:
+        return parse_nomoto_ship(data, source, name)
     top = Section(data, source)
     title = top.string("title")
     top.raw("sources", required=False)
@@ -176,6 +231,11 @@ def parse_ship(data: dict, source: str = "<ship>", name: str | None = None):
     cb = p.number("C_B", required=False, gt=0, le=1)
     kind = p.choice("ship_type", ("general", "chemical_tanker", "gas_carrier", "naval"), required=False,
                     default="general")
+    GM = p.number("GM_m", required=False, gt=0, unit="m")
+    BG = p.number("BG_m", required=False, unit="m")
+    if (GM is None) != (BG is None):
+        raise p.error("GM_m" if GM is None else "BG_m", "steady heel needs both GM_m and BG_m (BG = KG − KB, "
+                                                       "positive when G is above B)")
     prov_p = _provenance(p)
     p.finish()
 
@@ -200,19 +260,7 @@ def parse_ship(data: dict, source: str = "<ship>", name: str | None = None):
     prov_m = _provenance(ms)
     ms.finish()
 
-    sg = top.section("steering_gear")
-    max_angle = math.radians(sg.number("max_angle_deg", gt=0, le=90, unit="deg"))
-    max_rate = math.radians(sg.number("max_rate_deg_s", gt=0, unit="deg/s"))
-    sg.raw("time_constant_s", required=False)
-    if "time_constant_s" not in sg.data:
-        raise sg.error("time_constant_s", "is required: a lag time constant [s] > 0, or null for an ideal "
-                                          "rate limiter")
-    tc = sg.data["time_constant_s"]
-    if tc is not None:
-        tc = sg.number("time_constant_s", gt=0, unit="s")
-    _provenance(sg)
-    sg.finish()
-    gear = SteeringGear(max_angle=max_angle, max_rate=max_rate, time_constant=tc)
+    gear = _steering_gear(top.section("steering_gear"))
 
     hull, spec = parse_hull(top.section("hull"), L, T, rho, U0)
     components = [hull]
@@ -227,7 +275,8 @@ def parse_ship(data: dict, source: str = "<ship>", name: str | None = None):
         ship = Ship(name=name or Path(source).stem, L=L, B=B or float("nan"), T=T or float("nan"), rho=rho,
                     U0=U0, m=m, x_G=x_G, I_z=I_z, components=tuple(components), rigid_body=spec.rigid_body,
                     gear=gear, added_mass=hull.added_mass(), scale_ratio=lam, displacement=disp,
-                    meta={"title": title, "C_B": cb, "ship_type": kind, "provenance": {**prov_p, **prov_m}})
+                    meta={"title": title, "C_B": cb, "ship_type": kind, "GM_m": GM, "BG_m": BG,
+                          "provenance": {**prov_p, **prov_m}})
     except ValueError as exc:
         raise InputError(str(exc), source=source, key="hull.derivatives") from None
     return ship, spec

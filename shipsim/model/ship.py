@@ -48,8 +48,75 @@ class SteeringGear:
     time_constant: float | None
 
 
+class ShipBase:
+    """What every ship model shares: the steering gear, the default step, runaway tests, state naming.
+
+    Subclasses are frozen dataclasses with at least ``name``, ``L`` [m], ``U0`` [m/s], ``gear``,
+    ``scale_ratio`` and ``meta``, and a ``derivatives(X, delta_cmd, dt, delta_start)`` method.
+    """
+
+    n_state = N_STATE
+
+    @property
+    def time_scale(self) -> float:
+        """L/U0 [s]."""
+        return self.L / self.U0
+
+    def default_dt(self) -> float:
+        """Default integration step [s]: min(L/U0 / 50, (max angle / max rate) / 15).
+
+        Fifty steps per ship length travelled resolve the hull dynamics, and fifteen steps across a full
+        rudder movement resolve the steering gear, whose rate limit puts a kink in δ(t) that RK4 crosses at
+        third order. With this rule the turning figures of the bundled ships are within 1e-5 relative of a
+        DOP853 rtol 1e-10 reference (tests/test_mariner.py, benchmarks/engine.py).
+        """
+        return min(self.time_scale / 50.0, (self.gear.max_angle / self.gear.max_rate) / 15.0)
+
+    def rudder_rate(self, delta, delta_cmd, dt, delta_start=None):
+        """Actuator rate δ̇ [rad/s].
+
+        Parameters
+        ----------
+        delta : ndarray
+            Rudder angle at the evaluation point [rad].
+        delta_cmd : ndarray
+            Command held over the step [rad].
+        dt : float or ndarray
+            Step [s].
+        delta_start : ndarray, optional
+            Rudder angle at the start of the step [rad] (used by the ideal rate limiter; default ``delta``).
+        """
+        g = self.gear
+        target = np.clip(delta_cmd, -g.max_angle, g.max_angle)
+        if g.time_constant is None:
+            start = delta if delta_start is None else delta_start
+            return np.clip((target - start) / dt, -g.max_rate, g.max_rate)
+        return np.clip((target - delta) / g.time_constant, -g.max_rate, g.max_rate)
+
+    def runaway(self, X: np.ndarray):
+        """Reason string per run where the state left the model's range, else '' (array of str)."""
+        u, v, r = X[:, IU], X[:, IV], X[:, IR]
+        U = np.sqrt(u * u + v * v)
+        reason = np.full(X.shape[0], "", dtype=object)
+        bad = ~np.all(np.isfinite(X), axis=1)
+        reason[bad] = "non-finite state"
+        fast = ~bad & (U > 3.0 * self.U0)
+        reason[fast] = "speed runaway (U > 3·U0)"
+        slow = ~bad & ~fast & (u < 0.05 * self.U0)
+        reason[slow] = "surge speed collapsed (u < 0.05·U0): outside the manoeuvring model's range"
+        spin = ~bad & ~fast & ~slow & (np.abs(r) * self.L / self.U0 > 5.0)
+        reason[spin] = "yaw-rate runaway (|r|·L/U0 > 5)"
+        return reason
+
+    def state_dict(self, row: np.ndarray) -> dict:
+        """One state row as a dict with units in the keys (degrees at the edge)."""
+        return {"x_m": float(row[IX]), "y_m": float(row[IY]), "psi_deg": math.degrees(row[IPSI]),
+                "u_m_s": float(row[IU]), "v_m_s": float(row[IV]), "r_deg_s": math.degrees(row[IR]),
+                "delta_deg": math.degrees(row[IDELTA])}
+
+
 @dataclass(frozen=True)
-class Ship:
+class Ship(ShipBase):
     """A ship model ready to integrate.
 
     Parameters
@@ -111,21 +178,6 @@ class Ship:
         object.__setattr__(self, "mass_matrix", M)
         object.__setattr__(self, "_Minv", np.linalg.inv(M))
 
-    @property
-    def time_scale(self) -> float:
-        """L/U0 [s]."""
-        return self.L / self.U0
-
-    def default_dt(self) -> float:
-        """Default integration step [s]: min(L/U0 / 50, (max angle / max rate) / 15).
-
-        Fifty steps per ship length travelled resolve the hull dynamics, and fifteen steps across a full
-        rudder movement resolve the steering gear, whose rate limit puts a kink in δ(t) that RK4 crosses at
-        third order. With this rule the turning figures of the bundled ships are within 1e-5 relative of a
-        DOP853 rtol 1e-10 reference (tests/test_mariner.py, benchmarks/engine.py).
-        """
-        return min(self.time_scale / 50.0, (self.gear.max_angle / self.gear.max_rate) / 15.0)
-
     def with_speed(self, U0: float) -> "Ship":
         """The same ship approaching at U0 [m/s]: the derivatives are taken to hold at the new speed (the
         hull's u' is measured from it, as for a propeller set for that speed)."""
@@ -159,27 +211,6 @@ class Ship:
             Fn = Fn + c
         return Fx, Fy, Fn
 
-    def rudder_rate(self, delta, delta_cmd, dt: float, delta_start=None):
-        """Actuator rate δ̇ [rad/s].
-
-        Parameters
-        ----------
-        delta : ndarray
-            Rudder angle at the evaluation point [rad].
-        delta_cmd : ndarray
-            Command held over the step [rad].
-        dt : float
-            Step [s].
-        delta_start : ndarray, optional
-            Rudder angle at the start of the step [rad] (used by the ideal rate limiter; default ``delta``).
-        """
-        g = self.gear
-        target = np.clip(delta_cmd, -g.max_angle, g.max_angle)
-        if g.time_constant is None:
-            start = delta if delta_start is None else delta_start
-            return np.clip((target - start) / dt, -g.max_rate, g.max_rate)
-        return np.clip((target - delta) / g.time_constant, -g.max_rate, g.max_rate)
-
     def derivatives(self, X: np.ndarray, delta_cmd: np.ndarray, dt: float, delta_start=None) -> np.ndarray:
         """dX/dt for states X (N, 7) under rudder commands δ_c (N,) [rad]; dt is the step [s];
         delta_start the rudder angle at the start of the step [rad] (see :class:`SteeringGear`)."""
@@ -198,23 +229,3 @@ class Ship:
         out[:, IDELTA] = self.rudder_rate(X[:, IDELTA], delta_cmd, dt, delta_start)
         return out
 
-    def runaway(self, X: np.ndarray):
-        """Reason string per run where the state left the model's range, else '' (array of str)."""
-        u, v, r = X[:, IU], X[:, IV], X[:, IR]
-        U = np.sqrt(u * u + v * v)
-        reason = np.full(X.shape[0], "", dtype=object)
-        bad = ~np.all(np.isfinite(X), axis=1)
-        reason[bad] = "non-finite state"
-        fast = ~bad & (U > 3.0 * self.U0)
-        reason[fast] = "speed runaway (U > 3·U0)"
-        slow = ~bad & ~fast & (u < 0.05 * self.U0)
-        reason[slow] = "surge speed collapsed (u < 0.05·U0): outside the manoeuvring model's range"
-        spin = ~bad & ~fast & ~slow & (np.abs(r) * self.L / self.U0 > 5.0)
-        reason[spin] = "yaw-rate runaway (|r|·L/U0 > 5)"
-        return reason
-
-    def state_dict(self, row: np.ndarray) -> dict:
-        """One state row as a dict with units in the keys (degrees at the edge)."""
-        return {"x_m": float(row[IX]), "y_m": float(row[IY]), "psi_deg": math.degrees(row[IPSI]),
-                "u_m_s": float(row[IU]), "v_m_s": float(row[IV]), "r_deg_s": math.degrees(row[IR]),
-                "delta_deg": math.degrees(row[IDELTA])}
