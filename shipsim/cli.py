@@ -48,14 +48,24 @@ def run(ship: str = typer.Argument(DEFAULT_SHIP, help="Ship file, or a bundled s
         dt: Optional[float] = typer.Option(None, "--dt", help="Integration step [s] (default: the ship's rule)."),
         out: Optional[Path] = typer.Option(None, "--out", help="Output folder (default results/<ship>/<manoeuvre>/)."),
         as_json: bool = typer.Option(False, "--json", help="Print the figures as one JSON object on stdout."),
-        no_files: bool = typer.Option(False, "--no-files", help="Write no CSV files.")):
-    """Simulate a manoeuvre and print its figures; write timeseries.csv and metrics.csv."""
+        no_files: bool = typer.Option(False, "--no-files", help="Write no CSV files."),
+        plot: bool = typer.Option(False, "--plot", help="Also write a plot (needs matplotlib: shipsim[plot])."),
+        plot_format: str = typer.Option("png", "--plot-format", help="png or svg.")):
+    """Simulate a manoeuvre and print its figures; write timeseries.csv and metrics.csv (and a plot)."""
     from shipsim import lint as lint_mod
     from shipsim import report, simulate
     from shipsim.io import load_manoeuvre, load_ship
 
     if dt is not None and not dt > 0:
         _fail(InputError("must be a positive step [s]", source="--dt", value=dt))
+    if plot_format not in ("png", "svg"):
+        _fail(InputError("must be 'png' or 'svg'", source="--plot-format", value=plot_format))
+    if plot:
+        try:
+            from shipsim import plots
+            plots._plt()
+        except ImportError as exc:
+            _fail(InputError(str(exc), source="--plot"))
     try:
         the_ship, spec = load_ship(_resolve(ship, "ships"))
         man = load_manoeuvre(_resolve(manoeuvre, "manoeuvres"))
@@ -74,11 +84,13 @@ def run(ship: str = typer.Argument(DEFAULT_SHIP, help="Ship file, or a bundled s
         if not as_json:
             err.print("[bold red]diverged:[/] no figures written")
         raise typer.Exit(EXIT_DIVERGED)
-    if not no_files:
-        folder = out or Path("results") / the_ship.name / man.name
-        paths = report.write_run_files(result, folder)
-        if not as_json:
-            _console().print(f"[dim]wrote {', '.join(str(p) for p in paths)}[/]")
+    folder = out or Path("results") / the_ship.name / man.name
+    paths = [] if no_files else report.write_run_files(result, folder)
+    if plot:
+        paths.append(folder / f"{man.name}.{plot_format}")
+        plots.save(plots.plot(result, the_ship), paths[-1], plot_format)
+    if paths and not as_json:
+        _console().print(f"[dim]wrote {', '.join(str(p) for p in paths)}[/]")
     raise typer.Exit(EXIT_OK)
 
 
@@ -137,6 +149,31 @@ def analyze(ship: str = typer.Argument(..., help="Ship file, or a bundled ship n
         report.atomic_write_text(to_nomoto, analysis.nomoto_yaml(the_ship, a, order))
         if not as_json:
             _console().print(f"[dim]wrote {to_nomoto}[/]")
+    raise typer.Exit(EXIT_OK)
+
+
+@app.command("report")
+def report_cmd(ship: str = typer.Argument(..., help="Ship file, or a bundled ship name."),
+               out: Path = typer.Option(Path("results"), "--out", help="Folder for the report."),
+               fmt: str = typer.Option("html", "--format", help="html (self-contained) or md (with PNG files)."),
+               dt: Optional[float] = typer.Option(None, "--dt", help="Integration step [s].")):
+    """One page for a design review: particulars and conventions, analyze, imo-check, plots."""
+    from shipsim import shipreport
+    from shipsim.io import load_ship
+
+    if fmt not in ("html", "md"):
+        _fail(InputError("must be 'html' or 'md'", source="--format", value=fmt))
+    try:
+        from shipsim import plots
+        plots._plt()
+    except ImportError as exc:
+        _fail(InputError(str(exc), source="report"))
+    try:
+        the_ship, spec = load_ship(_resolve(ship, "ships"))
+    except InputError as exc:
+        _fail(exc)
+    path = shipreport.write_report(the_ship, spec, out, fmt, dt=dt)
+    _console().print(f"wrote {path}")
     raise typer.Exit(EXIT_OK)
 
 

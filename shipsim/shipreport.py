@@ -1,0 +1,118 @@
+"""`shipsim report`: one page with a ship's particulars and conventions, the linear analysis, the imo-check
+table and verdict, and the plots — self-contained HTML (images embedded) or Markdown (PNG files beside it)."""
+from __future__ import annotations
+
+import html
+import math
+from pathlib import Path
+
+from shipsim import analysis, plots, simulate, trials
+from shipsim.report import atomic_write_text
+
+PLOTTED = ("turning_circle_35_stbd", "zigzag_10_10_stbd", "zigzag_20_20_stbd", "spiral_reverse", "pull_out")
+
+
+def _rows_particulars(ship, spec):
+    rows = [("length L_pp", f"{ship.L:g} m"), ("approach speed U0", f"{ship.U0:g} m/s")]
+    for key, label, unit in (("B", "beam", "m"), ("T", "draft", "m")):
+        v = getattr(ship, key, float("nan"))
+        if isinstance(v, float) and math.isfinite(v):
+            rows.append((label, f"{v:g} {unit}"))
+    if getattr(ship, "m", None):
+        rows += [("mass", f"{ship.m:.6g} kg"), ("LCG x_G (+ forward of midship)", f"{ship.x_G:.4g} m"),
+                 ("yaw inertia about midship", f"{ship.I_z:.6g} kg·m²")]
+    if ship.scale_ratio:
+        rows.append(("scale ratio λ", f"{ship.scale_ratio:g}"))
+    g = ship.gear
+    rows.append(("steering gear", f"max {math.degrees(g.max_angle):g}°, {math.degrees(g.max_rate):g} °/s, "
+                                  + ("ideal rate limiter" if g.time_constant is None else f"lag {g.time_constant:g} s")))
+    if spec is not None:
+        rows += [("derivative basis", spec.basis), ("Taylor factorials", spec.factorials),
+                 ("rigid-body terms", spec.rigid_body), ("rudder sign of the set", spec.rudder_sign),
+                 ("components", ", ".join(type(c).__name__ for c in ship.components))]
+    return rows
+
+
+def build(ship, spec, dt=None):
+    """All the report's content: (particulars rows, Analysis or None, ImoReport, [(title, figure)])."""
+    from shipsim.io import load_manoeuvre
+
+    root = Path(__file__).resolve().parent.parent / "manoeuvres"
+    ana = analysis.analyze(ship, spec) if spec is not None else None
+    imo = trials.imo_check(ship, dt=dt)
+    figs = []
+    for name in PLOTTED:
+        res = simulate.run(ship, load_manoeuvre(root / f"{name}.yaml"), dt=dt)
+        if not res.diverged:
+            figs.append((name, plots.plot(res, ship)))
+    return _rows_particulars(ship, spec), ana, imo, figs
+
+
+def _table_html(header, rows) -> str:
+    h = "".join(f"<th>{html.escape(str(c))}</th>" for c in header)
+    b = "".join("<tr>" + "".join(f"<td>{html.escape(str(c))}</td>" for c in r) + "</tr>" for r in rows)
+    return f"<table><thead><tr>{h}</tr></thead><tbody>{b}</tbody></table>"
+
+
+def _analysis_rows(a):
+    st, no = a.stability, a.nomoto
+    return [("stability index C", f"{st.C:.5g}", "course stable" if st.stable else "course unstable"),
+            ("roots σ' (U/L)", ", ".join(f"{complex(r).real:.4g}" for r in st.roots_nd), ""),
+            ("lever l_v, l_r", f"{st.l_v:.4f}, {st.l_r:.4f}", "L"),
+            ("Nomoto K', T'", f"{no.K_nd:.4g}, {no.T_nd:.4g}", "-"),
+            ("Nomoto K, T", f"{no.K_per_s:.4g} 1/s, {no.T_s:.4g} s", "")]
+
+
+def _imo_rows(rep):
+    return [(r.title, r.side, "—" if r.value is None else f"{r.value:.3f} {r.unit}",
+             "—" if r.limit is None else f"{r.limit:.3f} {r.unit}", r.verdict, r.paragraph) for r in rep.results]
+
+
+def write_report(ship, spec, out: Path, fmt: str = "html", dt=None) -> Path:
+    """Write ``<out>/<ship>_report.html`` (or ``.md`` with PNGs beside it); returns its path."""
+    out = Path(out)
+    rows, ana, imo, figs = build(ship, spec, dt)
+    verdict = "DIVERGED" if imo.diverged else ("PASS" if imo.passed else "FAIL")
+    title = ship.meta.get("title") or ship.name
+    caption = (f"test speed {imo.test_speed_m_s:.4g} m/s ({imo.speed_source}); full scale L = {imo.L_full_m:.4g} m, "
+               f"V = {imo.V_full_m_s:.4g} m/s, L/V = {imo.L_over_V_s:.3g} s")
+    imo_header = ("criterion", "side", "value", "limit", "verdict", "paragraph")
+    if fmt == "html":
+        parts = [f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{html.escape(title)}</title>",
+                 "<style>body{font-family:sans-serif;max-width:1000px;margin:auto}table{border-collapse:collapse}"
+                 "td,th{border:1px solid #ccc;padding:3px 8px}.pass{color:green}.fail{color:#b00}</style></head><body>",
+                 f"<h1>{html.escape(title)}</h1>", "<h2>Particulars and conventions</h2>",
+                 _table_html(("item", "value"), rows),
+                 "<p>Conventions: SNAME axes (x forward, y starboard, z down), ψ and r positive to starboard, "
+                 "rudder angle positive = starboard turn; figures at midship from the rudder-order position.</p>"]
+        if ana is not None:
+            parts += ["<h2>Linear analysis</h2>", _table_html(("figure", "value", ""), _analysis_rows(ana))]
+        parts += [f"<h2>IMO MSC.137(76) check: <span class='{'pass' if verdict == 'PASS' else 'fail'}' "
+                  f"id='verdict'>{verdict}</span></h2>", f"<p>{html.escape(caption)}</p>",
+                  _table_html(imo_header, _imo_rows(imo))]
+        if imo.warnings:
+            parts.append("<ul>" + "".join(f"<li>{html.escape(w)}</li>" for w in imo.warnings) + "</ul>")
+        parts.append("<h2>Plots</h2>")
+        for name, fig in figs:
+            parts.append(f"<h3>{html.escape(name)}</h3><img alt='{html.escape(name)}' "
+                         f"src='data:image/png;base64,{plots.to_base64_png(fig)}'/>")
+        parts.append("</body></html>")
+        path = out / f"{ship.name}_report.html"
+        atomic_write_text(path, "\n".join(parts))
+        return path
+    lines = [f"# {title}", "", "## Particulars and conventions", "", "| item | value |", "|---|---|"]
+    lines += [f"| {a} | {b} |" for a, b in rows]
+    if ana is not None:
+        lines += ["", "## Linear analysis", "", "| figure | value | |", "|---|---|---|"]
+        lines += [f"| {a} | {b} | {c} |" for a, b, c in _analysis_rows(ana)]
+    lines += ["", f"## IMO MSC.137(76) check: **{verdict}**", "", caption, "",
+              "| " + " | ".join(imo_header) + " |", "|" + "---|" * len(imo_header)]
+    lines += ["| " + " | ".join(r) + " |" for r in _imo_rows(imo)]
+    lines += [""] + [f"- warning: {w}" for w in imo.warnings] + ["", "## Plots", ""]
+    for name, fig in figs:
+        png = out / f"{ship.name}_{name}.png"
+        plots.save(fig, png)
+        lines += [f"### {name}", "", f"![{name}]({png.name})", ""]
+    path = out / f"{ship.name}_report.md"
+    atomic_write_text(path, "\n".join(lines))
+    return path

@@ -1,0 +1,126 @@
+"""Plots and the ship report: produced headless for both bundled ships, not blank, labelled with the figures."""
+import builtins
+import math
+import re
+from html.parser import HTMLParser
+
+import numpy as np
+import pytest
+
+matplotlib = pytest.importorskip("matplotlib")  # the plot extra is installed by `make test` (see Makefile)
+
+from shipsim import plots, simulate  # noqa: E402
+from shipsim.cli import main  # noqa: E402
+from shipsim.io import load_manoeuvre, load_ship  # noqa: E402
+from conftest import MANOEUVRES, SHIPS  # noqa: E402
+
+CASES = ["turning_circle_35_stbd", "zigzag_10_10_port", "spiral_reverse", "pull_out", "initial_turning_10"]
+
+
+def _png_ok(path, size):
+    img = matplotlib.image.imread(str(path))
+    assert img.shape[1] == size[0] and img.shape[0] == size[1]
+    assert float(np.var(img[..., :3])) > 1e-3  # not blank
+
+
+@pytest.fixture(scope="module")
+def results():
+    out = {}
+    for s in ("dtmb5512", "mariner"):
+        ship, _ = load_ship(SHIPS / f"{s}.yaml")
+        for m in CASES:
+            out[(s, m)] = (ship, simulate.run(ship, load_manoeuvre(MANOEUVRES / f"{m}.yaml")))
+    return out
+
+
+@pytest.mark.parametrize("ship", ["dtmb5512", "mariner"])
+@pytest.mark.parametrize("man", CASES)
+def test_each_plot_type_for_both_ships(ship, man, results, tmp_path):
+    s, res = results[(ship, man)]
+    fig = plots.plot(res, s)
+    size = tuple(int(v) for v in fig.get_size_inches() * fig.dpi)
+    path = tmp_path / "p.png"
+    plots.save(fig, path)
+    _png_ok(path, size)
+
+
+def test_turning_plot_labels_equal_the_metrics(results):
+    ship, res = results[("dtmb5512", "turning_circle_35_stbd")]
+    fig = plots.turning_plot(res, ship)
+    m = res.runs[0].metrics
+    texts = " | ".join(t.get_text() for t in fig.axes[0].texts)
+    for name, val in (("advance", m.advance_m), ("transfer", m.transfer_m), ("tactical diameter", m.tactical_diameter_m)):
+        got = float(re.search(rf"{name} ([0-9.]+) L", texts).group(1))
+        assert got == pytest.approx(val / ship.L, abs=0.005)
+    assert "turning_circle_35_stbd" in fig.axes[0].get_title() and "dt =" in fig.axes[0].get_title()
+    matplotlib.pyplot.close(fig)
+
+
+def test_zigzag_plot_marks_each_overshoot(results):
+    ship, res = results[("mariner", "zigzag_10_10_port")]
+    fig = plots.zigzag_plot(res, ship)
+    texts = [t.get_text() for t in fig.axes[0].texts]
+    assert len(texts) == len(res.runs[0].metrics.overshoots_deg)
+    assert texts[0] == f"overshoot 1: {res.runs[0].metrics.overshoots_deg[0]:.2f}°"
+    matplotlib.pyplot.close(fig)
+
+
+def test_svg_and_cli_plot(tmp_path, capsys):
+    assert main(["run", "mariner", "spiral_reverse", "--plot", "--plot-format", "svg", "--out", str(tmp_path)]) == 0
+    assert (tmp_path / "spiral_reverse.svg").read_text().lstrip().startswith("<?xml")
+    assert main(["run", "--plot", "--plot-format", "gif", "--no-files"]) == 2
+
+
+def test_without_matplotlib_plot_exits_2_with_hint(monkeypatch, capsys, tmp_path):
+    real_import = builtins.__import__
+
+    def blocked(name, *args, **kwargs):
+        if name == "matplotlib" or name.startswith("matplotlib."):
+            raise ImportError("No module named 'matplotlib'")
+        return real_import(name, *args, **kwargs)
+
+    monkeypatch.setattr(builtins, "__import__", blocked)
+    rc = main(["run", "--plot", "--out", str(tmp_path / "o")])
+    err = capsys.readouterr().err
+    assert rc == 2 and "pip install 'shipsim[plot]'" in err
+    assert not (tmp_path / "o").exists()
+
+
+class _Parser(HTMLParser):
+    def __init__(self):
+        super().__init__()
+        self.imgs, self.text, self.ids = [], [], {}
+        self._id = None
+
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        if tag == "img":
+            self.imgs.append(a.get("src", ""))
+        self._id = a.get("id")
+
+    def handle_data(self, data):
+        self.text.append(data)
+        if self._id:
+            self.ids[self._id] = data
+            self._id = None
+
+
+def test_html_report(tmp_path, capsys):
+    assert main(["report", "dtmb5512", "--out", str(tmp_path)]) == 0
+    p = _Parser()
+    p.feed((tmp_path / "dtmb5512_report.html").read_text())
+    text = " ".join(p.text)
+    assert p.ids["verdict"] == "PASS"
+    assert len(p.imgs) >= 4 and all(src.startswith("data:image/png;base64,") for src in p.imgs)
+    from shipsim.imo import REGISTRY
+
+    for c in REGISTRY:
+        assert c.title in text
+    assert "Stopping" in text and "stability index C" in text
+
+
+def test_markdown_report(tmp_path, capsys):
+    assert main(["report", "mariner", "--out", str(tmp_path), "--format", "md"]) == 0
+    md = (tmp_path / "mariner_report.md").read_text()
+    assert "**FAIL**" in md and "![turning_circle_35_stbd](mariner_turning_circle_35_stbd.png)" in md
+    assert (tmp_path / "mariner_turning_circle_35_stbd.png").is_file()
