@@ -223,6 +223,94 @@ def imo_check(ships: List[str] = typer.Argument(..., help="Ship files or bundled
 
 
 @app.command()
+def batch(matrix: Path = typer.Argument(..., help="Batch matrix file (ships × manoeuvres × overrides)."),
+          out: Path = typer.Option(Path("results/batch"), "--out", help="Output folder."),
+          workers: int = typer.Option(1, "--workers", help="Worker processes."),
+          keep_timeseries: bool = typer.Option(False, "--keep-timeseries", help="Also write each run's time series.")):
+    """Run a matrix; write summary.csv (one row per run, status ok/diverged/error). Exit 0 all ran, 1 some
+    diverged or failed, 2 bad matrix."""
+    from rich.progress import Progress
+
+    from shipsim import batch as bt
+    from shipsim import report
+
+    if workers < 1:
+        _fail(InputError("must be >= 1", source="--workers", value=workers))
+    try:
+        m = bt.parse_matrix(matrix)
+    except InputError as exc:
+        _fail(exc)
+    with Progress(console=_console(stderr=True), transient=True) as prog:
+        task = prog.add_task("batch", total=None)
+        rows = bt.run_matrix(m, workers=workers, keep_timeseries=keep_timeseries,
+                             on_progress=lambda done, total: prog.update(task, completed=done, total=total))
+    df = bt.summary_frame(rows)
+    report.atomic_write_text(out / "summary.csv", df.to_csv(index=False, float_format="%.10g"))
+    if keep_timeseries:
+        for k, r in enumerate(rows):
+            if "_timeseries" in r:
+                report.atomic_write_text(out / "timeseries" / f"{k:05d}_{r['ship']}_{r['manoeuvre']}.csv",
+                                         r["_timeseries"].to_csv(index=False, float_format="%.10g"))
+    counts = df["status"].value_counts().to_dict()
+    _console().print(f"{len(df)} runs: " + ", ".join(f"{v} {k}" for k, v in sorted(counts.items()))
+                     + f"; wrote {out / 'summary.csv'}")
+    raise typer.Exit(EXIT_OK if set(counts) == {"ok"} else EXIT_FAIL)
+
+
+@app.command()
+def sensitivity(ship: str = typer.Argument(..., help="Ship file, or a bundled ship name."),
+                manoeuvre: str = typer.Argument(..., help="Manoeuvre file, or a bundled name."),
+                derivatives: Optional[str] = typer.Option(None, "--derivatives", help="Comma-separated names."),
+                all_: bool = typer.Option(False, "--all", help="Every non-zero derivative (the default)."),
+                step: str = typer.Option("5%", "--step", help="Relative step, e.g. 5% or 0.05."),
+                monte_carlo: Optional[int] = typer.Option(None, "--monte-carlo", help="Number of samples."),
+                cv: float = typer.Option(0.1, "--cv", help="Coefficient of variation of the samples."),
+                seed: int = typer.Option(0, "--seed", help="Random seed."),
+                out: Optional[Path] = typer.Option(None, "--out", help="Write sensitivity.csv (or monte_carlo.csv)."),
+                as_json: bool = typer.Option(False, "--json", help="JSON on stdout.")):
+    """Elasticities ∂ln(figure)/∂ln(derivative) by central differences in one batch; or Monte Carlo."""
+    from shipsim import report, sweeps
+    from shipsim.io import load_manoeuvre, load_ship
+
+    try:
+        s = float(step.rstrip("%")) / (100.0 if step.endswith("%") else 1.0)
+    except ValueError:
+        _fail(InputError("must be a number or a percentage, e.g. 5%", source="--step", value=step))
+    try:
+        the_ship, spec = load_ship(_resolve(ship, "ships"))
+        man = load_manoeuvre(_resolve(manoeuvre, "manoeuvres"))
+    except InputError as exc:
+        _fail(exc)
+    if spec is None:
+        _fail(InputError("is a Nomoto model: no derivatives to vary", source=ship))
+    names = None if (all_ or derivatives is None) else [n.strip() for n in derivatives.split(",") if n.strip()]
+    try:
+        if monte_carlo is not None:
+            res = sweeps.monte_carlo(the_ship, spec, man, monte_carlo, cv, seed=seed, names=names)
+        else:
+            res = sweeps.sensitivity(the_ship, spec, man, names=names, step=s)
+    except (KeyError, ValueError) as exc:
+        _fail(InputError(str(exc).strip("'\""), source="--derivatives" if isinstance(exc, KeyError) else manoeuvre))
+    df = res.to_pandas()
+    if as_json:
+        obj = {"ship": res.ship, "manoeuvre": res.manoeuvre, "rows": df.to_dict(orient="records")}
+        if monte_carlo is not None:
+            obj.update({"n": res.n, "cv": res.cv, "seed": res.seed, "pass_share": res.pass_share,
+                        "diverged": res.diverged})
+        report.print_json(report.clean_json(obj))
+    else:
+        report.print_frame(df.head(40), f"{'Monte Carlo' if monte_carlo else 'Sensitivity'} — {res.ship}, "
+                                        f"{res.manoeuvre}", _console())
+        if monte_carlo is not None:
+            for k, v in res.pass_share.items():
+                _console().print(f"{k}: {100 * v:.1f} % of samples pass")
+    if out is not None:
+        report.atomic_write_text(out / ("monte_carlo.csv" if monte_carlo else "sensitivity.csv"),
+                                 df.to_csv(index=False, float_format="%.10g"))
+    raise typer.Exit(EXIT_OK)
+
+
+@app.command()
 def estimate(L: float = typer.Option(..., "--L", help="Length between perpendiculars [m]."),
              B: float = typer.Option(..., "--B", help="Beam [m]."),
              T: float = typer.Option(..., "--T", help="Draft [m]."),

@@ -1,8 +1,9 @@
 """Fixed-step classical Runge–Kutta (RK4) over arrays of states. Knows no ship.
 
-The system is dX/dt = f(t, X, C, h) for N runs at once (X has shape (N, n)), with controls C (N, m) held
-constant over each step (zero-order hold) and chosen at the start of the step by a controller; h is the
-length of the (sub)step being taken [s], for right-hand sides that model an ideal rate limit per step.
+The system is dX/dt = f(t, X, C, h, rows) for N runs at once (X has shape (N, n)), with controls C (N, m)
+held constant over each step (zero-order hold) and chosen at the start of the step by a controller; h is the
+length of the (sub)step being taken [s], for right-hand sides that model an ideal rate limit per step; rows
+are the run indices of X's rows, for right-hand sides whose parameters differ per run.
 
 A controller may also locate events inside a step (e.g. a zig-zag execute when the heading reaches its
 trigger): the engine then redoes that run's step in two pieces, up to the event with the old control and on
@@ -79,7 +80,8 @@ def integrate(f: Callable, X0: np.ndarray, dt: float, n_steps: int, controller: 
     Parameters
     ----------
     f : callable
-        f(t, X, C, h) -> dX/dt, arrays (k, n) and (k, m) → (k, n); h the step being taken [s] (scalar or (k,)).
+        f(t, X, C, h, rows) -> dX/dt, arrays (k, n) and (k, m) → (k, n); h the step being taken [s] (scalar or
+        (k,)); rows (k,) the run indices of the rows.
     X0 : ndarray (N, n)
         Initial states.
     dt : float
@@ -123,7 +125,7 @@ def integrate(f: Callable, X0: np.ndarray, dt: float, n_steps: int, controller: 
             if k > 0:
                 controls[k] = controls[k - 1]
             controls[k, active] = C
-            Xn = rk4_step(lambda tt, XX: f(tt, XX, C, dt), t[k], X, dt)
+            Xn = rk4_step(lambda tt, XX: f(tt, XX, C, dt, active), t[k], X, dt)
             if has_events:
                 te = np.asarray(controller.event_time(t[k], X, t[k + 1], Xn, active), float)
                 hit = np.nonzero(np.isfinite(te))[0]
@@ -131,9 +133,10 @@ def integrate(f: Callable, X0: np.ndarray, dt: float, n_steps: int, controller: 
                     h1 = te[hit] - t[k]
                     h2 = t[k + 1] - te[hit]
                     C1 = C[hit]
-                    Xe = rk4_step(lambda tt, XX: f(tt, XX, C1, h1), t[k], X[hit], h1[:, None])
-                    C2 = np.asarray(controller.on_event(te[hit], Xe, active[hit]), float).reshape(len(hit), m)
-                    Xn[hit] = rk4_step(lambda tt, XX: f(tt, XX, C2, h2), te[hit], Xe, h2[:, None])
+                    rows = active[hit]
+                    Xe = rk4_step(lambda tt, XX: f(tt, XX, C1, h1, rows), t[k], X[hit], h1[:, None])
+                    C2 = np.asarray(controller.on_event(te[hit], Xe, rows), float).reshape(len(hit), m)
+                    Xn[hit] = rk4_step(lambda tt, XX: f(tt, XX, C2, h2, rows), te[hit], Xe, h2[:, None])
             states[k + 1] = states[k]
             states[k + 1, active] = Xn
             last[active] = k + 1

@@ -323,3 +323,17 @@ def print_analysis(a, console=None) -> None:
     console.print(tt)
     for n in a.notes:
         console.print(f"[yellow]note[/] {n}")
+
+
+def print_frame(df, title: str, console=None) -> None:
+    """A DataFrame as a rich table (numbers to 5 significant digits)."""
+    from rich.console import Console
+    from rich.table import Table
+
+    console = console or Console()
+    t = Table(title=title, title_justify="left")
+    for c in df.columns:
+        t.add_column(str(c), justify="right")
+    for _, row in df.iterrows():
+        t.add_row(*[f"{v:.5g}" if isinstance(v, float) else str(v) for v in row])
+    console.print(t)

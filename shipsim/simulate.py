@@ -124,8 +124,8 @@ def choose_dt(ship: Ship, manoeuvre, dt: float | None = None) -> float:
 def _integrate(ship: Ship, ctrl, n_runs: int, n_steps: int, dt: float, X0=None):
     X0 = initial_states(ship, n_runs) if X0 is None else X0
 
-    def f(t, X, C, h):
-        return ship.derivatives(X, C[:, 0], h, C[:, 1])
+    def f(t, X, C, h, rows):
+        return ship.derivatives(X, C[:, 0], h, C[:, 1], rows)
 
     return engine.integrate(f, X0, dt, n_steps, _WithRudderStart(ctrl), diverged=ship.runaway)
 

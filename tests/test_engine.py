@@ -19,7 +19,7 @@ class Const:
 
 def _solve(dt, t_end=2.0):
     # dy/dt = y cos t, y(0) = 1  ->  y = exp(sin t)
-    f = lambda t, X, C, h: X * math.cos(t)
+    f = lambda t, X, C, h, rows: X * math.cos(t)
     res = engine.integrate(f, np.ones((1, 1)), dt, int(round(t_end / dt)), Const())
     return abs(res.states[-1, 0, 0] - math.exp(math.sin(t_end)))
 
@@ -51,7 +51,7 @@ def test_batch_equals_single_runs_bit_for_bit(mariner):
 
 def test_one_diverging_run_does_not_stop_the_others():
     # y' = y²: y0 = 1 blows up at t = 1; y0 = 0.1 stays finite (y = 0.1/(1 - 0.1 t)) to t = 2
-    f = lambda t, X, C, h: X * X
+    f = lambda t, X, C, h, rows: X * X
     why = lambda X: np.where(np.isfinite(X[:, 0]) & (np.abs(X[:, 0]) < 1e6), "", "runaway")
     res = engine.integrate(f, np.array([[1.0], [0.1]]), 0.001, 2000, Const(), diverged=why)
     assert res.status[0] == engine.DIVERGED and res.reason[0] == "runaway"

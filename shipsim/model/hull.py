@@ -101,6 +101,7 @@ class PolynomialHull:
         for k, row, coef in entries:
             C[row, k] += coef
         used = [k for k in range(len(plan)) if np.any(C[:, k] != 0.0)]
+        object.__setattr__(self, "_C", C)
         object.__setattr__(self, "_plan", tuple(plan))
         object.__setattr__(self, "_coefs", tuple((k, C[:, k:k + 1].copy()) for k in used))
         object.__setattr__(self, "_const", const[:, None])
@@ -123,8 +124,8 @@ class PolynomialHull:
             A[rows[acc.force], cols[acc.variable]] -= value * scale
         return A
 
-    def nondimensional(self, kin: Kinematics):
-        """Nondimensional hull forces (X', Y', N') on the file's basis, each of shape (N,) [-].
+    def monomials(self, kin: Kinematics) -> list:
+        """The monomials of u', v', r', δ_set in plan order, each of shape (N,) [-].
 
         A set whose positive δ turns the ship to port gets δ_set = −δ; its forces are already in ship axes.
         """
@@ -133,7 +134,12 @@ class PolynomialHull:
         monos = []
         for parent, k in self._plan:
             monos.append(var[k] if parent < 0 else monos[parent] * var[k])
-        acc = np.broadcast_to(self._const, (3, U.shape[0])).copy()
+        return monos
+
+    def nondimensional(self, kin: Kinematics):
+        """Nondimensional hull forces (X', Y', N') on the file's basis, each of shape (N,) [-]."""
+        monos = self.monomials(kin)
+        acc = np.broadcast_to(self._const, (3, kin.U.shape[0])).copy()
         for k, c in self._coefs:  # X, Y and N at once: one (3, N) update per monomial, elementwise
             acc += c * monos[k]
         return acc[0], acc[1], acc[2]

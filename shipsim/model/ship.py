@@ -193,14 +193,15 @@ class Ship(ShipBase):
         u, v = X[:, IU], X[:, IV]
         return Kinematics(u=u, v=v, r=X[:, IR], delta=X[:, IDELTA], U=np.sqrt(u * u + v * v))
 
-    def body_forces(self, X: np.ndarray):
+    def body_forces(self, X: np.ndarray, rows=None):
         """Total external force X, Y [N] and moment N [N·m] about midship for states X (N, 7)."""
         kin = self.kinematics(X)
         Fx = np.zeros_like(kin.u)
         Fy = np.zeros_like(kin.u)
         Fn = np.zeros_like(kin.u)
         for comp in self.components:
-            a, b, c = comp.forces(kin)
+            a, b, c = comp.forces(kin) if rows is None or not getattr(comp, "per_run", False) else \
+                comp.forces(kin, rows)
             Fx = Fx + a
             Fy = Fy + b
             Fn = Fn + c
@@ -211,11 +212,13 @@ class Ship(ShipBase):
             Fn = Fn + c
         return Fx, Fy, Fn
 
-    def derivatives(self, X: np.ndarray, delta_cmd: np.ndarray, dt: float, delta_start=None) -> np.ndarray:
+    def derivatives(self, X: np.ndarray, delta_cmd: np.ndarray, dt: float, delta_start=None,
+                    rows=None) -> np.ndarray:
         """dX/dt for states X (N, 7) under rudder commands δ_c (N,) [rad]; dt is the step [s];
-        delta_start the rudder angle at the start of the step [rad] (see :class:`SteeringGear`)."""
-        Fx, Fy, Fn = self.body_forces(X)
-        Mi = self._Minv
+        delta_start the rudder angle at the start of the step [rad] (see :class:`SteeringGear`); rows the run
+        indices of X's rows (used by ships whose parameters differ per run, see shipsim.model.variants)."""
+        Fx, Fy, Fn = self.body_forces(X, rows)
+        Mi = self._Minv if rows is None or self._Minv.ndim == 2 else self._Minv[:, :, rows]
         out = np.empty_like(X)
         psi, u, v = X[:, IPSI], X[:, IU], X[:, IV]
         c, s = np.cos(psi), np.sin(psi)

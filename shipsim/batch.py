@@ -1,0 +1,215 @@
+"""`shipsim batch`: a matrix of ships × manoeuvres × overrides, as few array integrations as possible.
+
+Runs that share a ship, a manoeuvre, a speed and a step share one engine call, whatever their rudder angles
+and derivative variants (see shipsim.model.variants). One failing ship or diverging run never stops the others;
+the row order is deterministic (ships, manoeuvres, speeds, steps, derivative variants, rudder angles, runs);
+chunks can go to worker processes. The library reports progress through a callback and never prints.
+"""
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from shipsim.errors import InputError
+from shipsim.io.schema import Section, read_yaml
+
+
+@dataclass(frozen=True)
+class Matrix:
+    """A validated batch matrix (paths resolved)."""
+
+    source: str
+    ships: tuple
+    manoeuvres: tuple
+    rudder_deg: tuple  # magnitudes; None = as in the manoeuvre
+    speed_m_s: tuple   # None = the ship's approach speed
+    dt_s: tuple        # None = default
+    variants: tuple    # tuples of (name, kind, number); kind 'scale' or 'value'
+
+
+def _resolve(base: Path, name: str, folder: str) -> Path:
+    root = Path(__file__).resolve().parent.parent
+    for cand in (base / name, Path(name), root / folder / f"{name}.yaml", root / folder / name):
+        if cand.is_file():
+            return cand
+    return base / name
+
+
+def parse_matrix(path) -> Matrix:
+    """Read and validate a matrix file (format in README.md)."""
+    path = Path(path)
+    top = Section(read_yaml(path), str(path))
+    base = path.parent
+    ships = top.raw("ships")
+    mans = top.raw("manoeuvres")
+    for key, val in (("ships", ships), ("manoeuvres", mans)):
+        if not isinstance(val, list) or not val or not all(isinstance(x, str) for x in val):
+            raise top.error(key, "must be a non-empty list of file paths or bundled names", val)
+    ov = top.section("overrides", required=False)
+    rud, spd, dts, variants = (None,), (None,), (None,), ((),)
+    if ov is not None:
+        if ov.has("rudder_deg"):
+            vals = ov.number_list("rudder_deg")
+            if any(not 0 < abs(v) <= 90 for v in vals):
+                raise ov.error("rudder_deg", "rudder angles must be non-zero and within ±90 deg (the sign of each "
+                                             "run is kept from the manoeuvre)", vals)
+            rud = tuple(abs(v) for v in vals)
+        if ov.has("speed_m_s"):
+            vals = ov.number_list("speed_m_s")
+            if any(v <= 0 for v in vals):
+                raise ov.error("speed_m_s", "speeds must be > 0 [m/s]", vals)
+            spd = tuple(vals)
+        if ov.has("dt_s"):
+            vals = ov.number_list("dt_s")
+            if any(v <= 0 for v in vals):
+                raise ov.error("dt_s", "steps must be > 0 [s]", vals)
+            dts = tuple(vals)
+        if ov.has("derivatives"):
+            raw = ov.raw("derivatives")
+            if not isinstance(raw, list) or not raw:
+                raise ov.error("derivatives", "must be a list of variants, each a mapping of derivative name to "
+                                              "{scale: x} or {value: x} ({} = nominal)", raw)
+            vs = []
+            for i, item in enumerate(raw):
+                sec = Section(item if item is not None else {}, str(path), f"overrides.derivatives[{i}]")
+                one = []
+                for name in list(sec.data):
+                    spec = sec.section(str(name))
+                    kinds = [k for k in ("scale", "value") if spec.has(k)]
+                    if len(kinds) != 1:
+                        raise spec.error(None, "give exactly one of 'scale' and 'value'", spec.data)
+                    one.append((str(name), kinds[0], spec.number(kinds[0])))
+                    spec.finish()
+                vs.append(tuple(one))
+            variants = tuple(vs)
+        ov.finish()
+    top.finish()
+    return Matrix(source=str(path), ships=tuple(_resolve(base, s, "ships") for s in ships),
+                  manoeuvres=tuple(_resolve(base, m, "manoeuvres") for m in mans), rudder_deg=rud, speed_m_s=spd,
+                  dt_s=dts, variants=variants)
+
+
+def describe_variant(v) -> str:
+    return "nominal" if not v else ", ".join(f"{n} {'×' if k == 'scale' else '='}{x:g}" for n, k, x in v)
+
+
+@dataclass
+class Job:
+    """One array integration: a ship, a manoeuvre, a speed, a step and a list of (variant, rudder) combos."""
+
+    order: int
+    ship_path: str
+    man_path: str
+    speed: float | None
+    dt: float | None
+    combos: list = field(default_factory=list)  # (variant, rudder magnitude or None)
+
+
+def plan(m: Matrix, chunk: int = 500) -> list:
+    """The jobs of a matrix in deterministic order, each at most ``chunk`` combos."""
+    jobs, order = [], 0
+    for sp, mp, speed, dt in itertools.product(m.ships, m.manoeuvres, m.speed_m_s, m.dt_s):
+        combos = list(itertools.product(m.variants, m.rudder_deg))
+        for i in range(0, len(combos), chunk):
+            jobs.append(Job(order, str(sp), str(mp), speed, dt, combos[i:i + chunk]))
+            order += 1
+    return jobs
+
+
+def _apply_rudder(man, mag):
+    import dataclasses
+
+    if mag is None:
+        return man
+    if not hasattr(man, "rudder_deg") or man.type == "spiral":
+        raise ValueError(f"a rudder_deg override does not apply to a {man.type} manoeuvre")
+    return dataclasses.replace(man, rudder_deg=tuple(math.copysign(mag, r) for r in man.rudder_deg))
+
+
+def run_job(job: Job, keep_timeseries: bool = False) -> list:
+    """Rows of one job (dicts); errors become rows with status 'error' and the reason."""
+    import dataclasses
+
+    from shipsim import simulate
+    from shipsim.io import load_manoeuvre, load_ship
+    from shipsim.model.variants import varied_ship
+    from shipsim.sweeps import REPEATED_FIELDS, run_figures
+
+    base = {"ship": Path(job.ship_path).stem, "manoeuvre": Path(job.man_path).stem}
+    try:
+        ship, spec = load_ship(job.ship_path)
+        man = load_manoeuvre(job.man_path)
+        if job.speed is not None:
+            ship = ship.with_speed(job.speed)
+        mans = [_apply_rudder(man, rud) for _, rud in job.combos]
+        R = len(man.labels())
+        values = []
+        for v, _ in job.combos:
+            d = {}
+            for name, kind, x in v:
+                if spec is None or name not in spec.derivatives:
+                    raise InputError("names no derivative of the ship", source=job.ship_path,
+                                     key=f"overrides.derivatives.{name}")
+                d[name] = spec.derivatives[name] * x if kind == "scale" else x
+            values.append(d)
+        needs_variants = any(values)
+        if man.type not in REPEATED_FIELDS:  # sequential manoeuvre (direct spiral): one engine call per combo
+            results = [simulate.run(ship, mm, dt=job.dt) for mm in mans]
+            runs = [r for res in results for r in res.runs]
+            dt_used = results[0].dt_s
+        else:
+            fields = REPEATED_FIELDS[man.type]
+            big = dataclasses.replace(man, **{f: tuple(x for mm in mans for x in getattr(mm, f)) for f in fields})
+            sh = varied_ship(ship, spec, values, R) if needs_variants else ship
+            res = simulate.run(sh, big, dt=job.dt)
+            runs, dt_used = res.runs, res.dt_s
+    except (InputError, ValueError, KeyError, TypeError) as exc:
+        return [dict(base, order=job.order, index=i, run="", variant=describe_variant(v),
+                     rudder_override_deg=rud, speed_m_s=job.speed, dt_s=job.dt, status="error", reason=str(exc))
+                for i, (v, rud) in enumerate(job.combos)]
+    rows = []
+    for i, (v, rud) in enumerate(job.combos):
+        labels = mans[i].labels()
+        for j in range(R):
+            run = runs[i * R + j]
+            row = dict(base, order=job.order, index=i * R + j, run=labels[j], variant=describe_variant(v),
+                       rudder_override_deg=rud, speed_m_s=ship.U0, dt_s=dt_used,
+                       status="ok" if run.status == "ok" else "diverged", reason=run.reason)
+            if run.status != "ok":
+                row["reason"] = f"{run.reason} at t = {run.diverged_time:.3f} s"
+            row.update(run_figures(run))
+            if keep_timeseries:
+                row["_timeseries"] = run.trajectory.to_pandas()
+            rows.append(row)
+    return rows
+
+
+def run_matrix(m: Matrix, workers: int = 1, keep_timeseries: bool = False, on_progress=None, chunk: int = 500):
+    """Every job of the matrix; rows in deterministic order. ``on_progress(done, total)`` after each job."""
+    jobs = plan(m, chunk)
+    results = {}
+    if workers <= 1:
+        for k, job in enumerate(jobs):
+            results[job.order] = run_job(job, keep_timeseries)
+            if on_progress:
+                on_progress(k + 1, len(jobs))
+    else:
+        from concurrent.futures import ProcessPoolExecutor, as_completed
+
+        with ProcessPoolExecutor(max_workers=workers) as pool:
+            futs = {pool.submit(run_job, job, keep_timeseries): job.order for job in jobs}
+            for k, fut in enumerate(as_completed(futs)):
+                results[futs[fut]] = fut.result()
+                if on_progress:
+                    on_progress(k + 1, len(jobs))
+    return [row for order in sorted(results) for row in results[order]]
+
+
+def summary_frame(rows):
+    """The summary table (one row per run) as a DataFrame, time series left out."""
+    import pandas as pd
+
+    df = pd.DataFrame([{k: v for k, v in r.items() if k != "_timeseries"} for r in rows])
+    return df.drop(columns=["order", "index"], errors="ignore")

@@ -1,0 +1,98 @@
+"""Ships whose hull derivatives differ from run to run, integrated as one batch.
+
+Sensitivities and Monte Carlo samples change derivative values, not the structure of the set: every variant
+has the same monomials. A :class:`VariedHull` holds one coefficient column per variant and evaluates each run
+with its own; the mass matrix (which holds the acceleration derivatives) is inverted per variant. Run i of the
+batch belongs to variant ``run_variant[i]``.
+"""
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+
+from shipsim.model.base import Kinematics
+from shipsim.model.derivatives import Acceleration, parse_name
+from shipsim.model.hull import PolynomialHull
+from shipsim.model.mass import rigid_body_mass_matrix
+
+
+@dataclass(frozen=True)
+class VariedHull:
+    """A polynomial hull with per-run coefficients.
+
+    Parameters
+    ----------
+    base : PolynomialHull
+        Conventions, plan of monomials and scales (variant 0).
+    C : ndarray (3, M, V)
+        Absorbed-factorial coefficients of the plan's monomials, per variant [-].
+    const : ndarray (3, V)
+        Constant terms per variant [-].
+    run_variant : ndarray (N,) of int
+        Variant of each run.
+    """
+
+    base: PolynomialHull
+    C: np.ndarray
+    const: np.ndarray
+    run_variant: np.ndarray
+    per_run: bool = True
+
+    def __post_init__(self):
+        Cr = self.C[:, :, self.run_variant]
+        used = [k for k in range(Cr.shape[1]) if np.any(Cr[:, k] != 0.0)]
+        object.__setattr__(self, "_Cr", Cr)
+        object.__setattr__(self, "_used", tuple(used))
+        object.__setattr__(self, "_constr", self.const[:, self.run_variant])
+
+    def forces(self, kin: Kinematics, rows=None):
+        """Dimensional hull forces X [N], Y [N], N [N·m] of the runs ``rows`` (all runs when None)."""
+        rows = slice(None) if rows is None else rows
+        monos = self.base.monomials(kin)
+        Cr = self._Cr[:, :, rows]
+        acc = self._constr[:, rows].copy()
+        for k in self._used:
+            acc += Cr[:, k] * monos[k]
+        q = self.base.half_rho_area * kin.U * kin.U
+        return acc[0] * q, acc[1] * q, acc[2] * q * self.base.L
+
+
+def hull_variant(hull: PolynomialHull, spec, values: dict) -> PolynomialHull:
+    """The hull with some derivative values replaced (names as in the file)."""
+    unknown = set(values) - set(spec.derivatives)
+    if unknown:
+        raise KeyError(f"no such derivative in the set: {', '.join(sorted(unknown))}")
+    terms = tuple((m, values.get(name, v)) for (m, v), name in
+                  zip(hull.terms, [n for n in spec.derivatives if not isinstance(parse_name(n), Acceleration)]))
+    accs = tuple((a, values.get(name, v)) for (a, v), name in
+                 zip(hull.accelerations, [n for n in spec.derivatives if isinstance(parse_name(n), Acceleration)]))
+    return dataclasses.replace(hull, terms=terms, accelerations=accs)
+
+
+def varied_ship(ship, spec, variants: list, runs_per_variant: int):
+    """A ship whose run i uses ``variants[i // runs_per_variant]`` (dicts of derivative name → value).
+
+    Only the polynomial hull varies; the other components are shared. Returns a Ship whose derivatives()
+    evaluates each run with its own coefficients and mass matrix.
+    """
+    hull = ship.components[0]
+    if not isinstance(hull, PolynomialHull):
+        raise TypeError("the first component must be the polynomial hull")
+    hulls = [hull_variant(hull, spec, v) for v in variants]
+    C = np.stack([h._C for h in hulls], axis=2)
+    const = np.stack([h._const[:, 0] for h in hulls], axis=1)
+    run_variant = np.repeat(np.arange(len(variants)), runs_per_variant)
+    vh = VariedHull(base=hull, C=C, const=const, run_variant=run_variant)
+    M_rb = rigid_body_mass_matrix(ship.m, ship.x_G, ship.I_z)
+    Minv = []
+    for h in hulls:
+        M = M_rb + h.added_mass()
+        if np.linalg.det(M) <= 0 or np.any(np.diag(M) <= 0):
+            raise ValueError(f"a variant's mass matrix is not positive definite: {M.tolist()}")
+        Minv.append(np.linalg.inv(M))
+    Minv = np.stack(Minv, axis=2)[:, :, run_variant]
+    out = dataclasses.replace(ship, components=(vh,) + tuple(ship.components[1:]))
+    object.__setattr__(out, "_Minv", Minv)
+    return out

@@ -1,0 +1,211 @@
+"""Sensitivities and Monte Carlo on derivative sets, each integrated as one batch (orchestrator).
+
+Elasticity of a figure F to a derivative D: e = ∂ln F/∂ln D ≈ (F(D(1+s)) − F(D(1−s))) / (2 s F(D)), central
+differences with relative step s, all 2n + 1 variants in one engine call. Monte Carlo: every derivative
+multiplied by (1 + cv·ε), ε ~ N(0, 1) from a seeded generator; figure percentiles and the share of samples
+passing each applicable IMO criterion.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from shipsim import imo, simulate
+from shipsim.model.derivatives import Acceleration, parse_name
+from shipsim.model.variants import varied_ship
+
+REPEATED_FIELDS = {"turning_circle": ("rudder_deg",), "initial_turning": ("rudder_deg",),
+                   "zigzag": ("rudder_deg", "heading_deg"), "pull_out": ("rudder_deg",),
+                   "reverse_spiral": ("yaw_rate_nd",)}
+
+
+def repeat_manoeuvre(man, times: int):
+    """The manoeuvre with its runs repeated ``times`` times (run-major blocks)."""
+    if man.type not in REPEATED_FIELDS:
+        raise ValueError(f"a {man.type} manoeuvre cannot be batched over derivative variants (its runs are "
+                         "sequential); allowed: " + ", ".join(REPEATED_FIELDS))
+    return dataclasses.replace(man, **{f: tuple(getattr(man, f)) * times for f in REPEATED_FIELDS[man.type]})
+
+
+def run_figures(run) -> dict:
+    """Scalar numeric figures of a run (NaN-free or not), by key."""
+    if run.metrics is None:
+        return {}
+    return {k: float(v) for k, v in run.metrics.to_dict().items()
+            if isinstance(v, (int, float)) and not isinstance(v, bool) and k not in ("L_m", "rudder_deg",
+                                                                                      "heading_deg", "t_order_s")}
+
+
+def manoeuvre_figures(runs, labels) -> dict:
+    """Figures of a manoeuvre's runs, keys prefixed by the run label when there are several."""
+    out = {}
+    for run, label in zip(runs, labels):
+        for k, v in run_figures(run).items():
+            out[k if len(labels) == 1 else f"{label}: {k}"] = v
+    return out
+
+
+def _run_variants(ship, spec, man, variants, dt=None):
+    R = len(man.labels())
+    vship = varied_ship(ship, spec, variants, R)
+    res = simulate.run(vship, repeat_manoeuvre(man, len(variants)), dt=dt)
+    labels = man.labels()
+    out = []
+    for v in range(len(variants)):
+        runs = res.runs[v * R:(v + 1) * R]
+        status = "diverged" if any(r.status != "ok" for r in runs) else "ok"
+        out.append((status, manoeuvre_figures(runs, labels)))
+    return out, res.dt_s
+
+
+def varied_names(spec, names=None) -> list:
+    """Derivatives to vary: the given names, or every non-zero derivative of the set."""
+    if names is None:
+        return [n for n, v in spec.derivatives.items() if v != 0]
+    bad = [n for n in names if n not in spec.derivatives]
+    if bad:
+        raise KeyError(f"not in the ship's derivative set: {', '.join(bad)}; it has "
+                       f"{', '.join(spec.derivatives)}")
+    return list(names)
+
+
+@dataclass
+class Sensitivity:
+    """Elasticities ∂ln F/∂ln D of every figure F to every derivative D varied."""
+
+    ship: str
+    manoeuvre: str
+    step: float
+    dt_s: float
+    nominal: dict
+    elasticity: dict  # (derivative, figure) -> value
+    notes: list = field(default_factory=list)
+
+    def to_pandas(self):
+        """Long table sorted by |elasticity|, largest first."""
+        import pandas as pd
+
+        rows = [{"derivative": d, "figure": f, "nominal": self.nominal.get(f, float("nan")), "elasticity": e}
+                for (d, f), e in self.elasticity.items()]
+        df = pd.DataFrame(rows)
+        if len(df):
+            df = df.reindex(df["elasticity"].abs().sort_values(ascending=False, na_position="last").index)
+        return df.reset_index(drop=True)
+
+
+def sensitivity(ship, spec, man, names=None, step: float = 0.05, dt=None) -> Sensitivity:
+    """Elasticities by central differences, all variants in one batch.
+
+    Parameters
+    ----------
+    ship, spec : Ship, HullSpec
+        The derivative ship.
+    man : manoeuvre spec
+        A batchable manoeuvre (not a direct spiral).
+    names : list of str, optional
+        Derivatives to vary (default: every non-zero one).
+    step : float
+        Relative step s [-].
+    """
+    if not 0 < step < 0.5:
+        raise ValueError("step must lie in (0, 0.5)")
+    names = varied_names(spec, names)
+    variants = [{}]
+    for n in names:
+        v = spec.derivatives[n]
+        variants += [{n: v * (1 + step)}, {n: v * (1 - step)}]
+    out, dt_s = _run_variants(ship, spec, man, variants, dt)
+    status0, nominal = out[0]
+    if status0 != "ok":
+        raise ValueError("the nominal run diverged")
+    el, notes = {}, []
+    for i, n in enumerate(names):
+        (sp, fp), (sm, fm) = out[1 + 2 * i], out[2 + 2 * i]
+        if sp != "ok" or sm != "ok":
+            notes.append(f"{n}: a perturbed run diverged; no elasticities")
+            continue
+        for f, F0 in nominal.items():
+            el[(n, f)] = (fp.get(f, math.nan) - fm.get(f, math.nan)) / (2 * step * F0) if F0 else math.nan
+    return Sensitivity(ship=ship.name, manoeuvre=man.name, step=step, dt_s=dt_s, nominal=nominal, elasticity=el,
+                       notes=notes)
+
+
+def _criteria_for(man, ship, lam):
+    """(name, figure key, limit) of the IMO criteria this manoeuvre's figures can be judged by."""
+    L_full = ship.L * (lam or 1.0)
+    LV = L_full / (ship.U0 * math.sqrt(lam or 1.0))
+    labels = man.labels()
+
+    def key(k, i):
+        return k if len(labels) == 1 else f"{labels[i]}: {k}"
+
+    out = []
+    for i in range(len(labels)):
+        if man.type == "turning_circle":
+            out += [(f"advance ≤ 4.5 L ({labels[i]})", key("advance_L", i), 4.5),
+                    (f"tactical diameter ≤ 5 L ({labels[i]})", key("tactical_diameter_L", i), 5.0)]
+        elif man.type == "initial_turning":
+            out.append((f"initial turning ≤ 2.5 L ({labels[i]})", key("track_length_L", i), 2.5))
+        elif man.type == "zigzag" and man.heading_deg[i] == 10 and abs(man.rudder_deg[i]) == 10:
+            out += [(f"10/10 first overshoot ({labels[i]})", key("first_overshoot_deg", i),
+                     imo.overshoot_10_first_limit(LV)),
+                    (f"10/10 second overshoot ({labels[i]})", key("second_overshoot_deg", i),
+                     imo.overshoot_10_second_limit(LV))]
+        elif man.type == "zigzag" and man.heading_deg[i] == 20 and abs(man.rudder_deg[i]) == 20:
+            out.append((f"20/20 first overshoot ({labels[i]})", key("first_overshoot_deg", i), 25.0))
+    return out
+
+
+@dataclass
+class MonteCarlo:
+    """Percentiles (5, 50, 95) of every figure over the samples, and IMO pass shares."""
+
+    ship: str
+    manoeuvre: str
+    n: int
+    cv: float
+    seed: int
+    nominal: dict
+    percentiles: dict  # figure -> (p5, p50, p95)
+    pass_share: dict   # criterion -> share of samples passing
+    diverged: int
+
+    def to_pandas(self):
+        import pandas as pd
+
+        return pd.DataFrame([{"figure": f, "nominal": self.nominal.get(f, math.nan), "p5": p[0], "p50": p[1],
+                              "p95": p[2]} for f, p in self.percentiles.items()])
+
+
+def monte_carlo(ship, spec, man, n: int, cv: float, seed: int = 0, names=None, chunk: int = 500,
+                dt=None) -> MonteCarlo:
+    """Monte Carlo over the derivatives (normal, coefficient of variation cv, fixed seed), in chunks of
+    ``chunk`` samples per batch so memory grows with the chunk, not with n."""
+    if n < 1 or not cv > 0:
+        raise ValueError("n must be >= 1 and cv > 0")
+    names = varied_names(spec, names)
+    rng = np.random.default_rng(seed)
+    eps = rng.standard_normal((n, len(names)))
+    nominal = _run_variants(ship, spec, man, [{}], dt)[0][0][1]
+    samples, diverged = [], 0
+    for start in range(0, n, chunk):
+        block = [{d: spec.derivatives[d] * (1 + cv * e) for d, e in zip(names, row)} for row in eps[start:start + chunk]]
+        for status, figs in _run_variants(ship, spec, man, block, dt)[0]:
+            if status != "ok":
+                diverged += 1
+            else:
+                samples.append(figs)
+    pct = {}
+    for f in nominal:
+        vals = np.array([s.get(f, math.nan) for s in samples], float)
+        vals = vals[np.isfinite(vals)]
+        pct[f] = tuple(float(x) for x in np.percentile(vals, [5, 50, 95])) if vals.size else (math.nan,) * 3
+    share = {}
+    for name, key, lim in _criteria_for(man, ship, ship.scale_ratio):
+        vals = [s.get(key, math.nan) for s in samples]
+        share[name] = float(np.mean([v <= lim for v in vals if math.isfinite(v)] or [0.0])) if samples else 0.0
+    return MonteCarlo(ship=ship.name, manoeuvre=man.name, n=n, cv=cv, seed=seed, nominal=nominal, percentiles=pct,
+                      pass_share=share, diverged=diverged)

@@ -1,0 +1,110 @@
+"""Batch matrices, sensitivities and Monte Carlo (issue: batch runs, sweeps and sensitivity)."""
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from shipsim import analysis, batch, simulate, sweeps
+from shipsim.cli import main
+from shipsim.io import load_manoeuvre, load_ship
+from conftest import DATA, MANOEUVRES, ROOT, turning
+
+
+def _matrix(tmp_path, text):
+    p = tmp_path / "m.yaml"
+    p.write_text(text)
+    return p
+
+
+def test_batch_equals_runs_one_by_one(tmp_path):
+    """Rudder overrides and derivative variants share one array integration; the summary equals the same runs
+    made one by one with the same step, exactly."""
+    p = _matrix(tmp_path, "ships: [dtmb5512]\nmanoeuvres: [zigzag_10_10_stbd, turning_circle_35_port]\n"
+                          "overrides:\n  rudder_deg: [15, 35]\n  derivatives:\n    - {}\n    - {Nr: {scale: 1.2}}\n")
+    rows = batch.run_matrix(batch.parse_matrix(p))
+    df = batch.summary_frame(rows)
+    assert len(df) == 8 and set(df["status"]) == {"ok"}
+    ship, spec = load_ship(ROOT / "ships" / "dtmb5512.yaml")
+    from shipsim.model.variants import hull_variant
+    import dataclasses
+
+    for _, row in df.iterrows():
+        man = load_manoeuvre(MANOEUVRES / f"{row['manoeuvre']}.yaml")
+        man = dataclasses.replace(man, rudder_deg=tuple(math.copysign(row["rudder_override_deg"], r)
+                                                         for r in man.rudder_deg))
+        sh = ship
+        if row["variant"] != "nominal":
+            h = hull_variant(ship.components[0], spec, {"Nr": spec.derivatives["Nr"] * 1.2})
+            sh = dataclasses.replace(ship, components=(h,) + ship.components[1:], added_mass=h.added_mass())
+        m = simulate.run(sh, man).runs[0].metrics.to_dict()
+        key = "tactical_diameter_m" if row["manoeuvre"].startswith("turning") else "first_overshoot_deg"
+        assert row[key] == m[key]
+
+
+def test_broken_ship_and_diverging_run_do_not_stop_the_others(tmp_path, capsys):
+    p = _matrix(tmp_path, f"ships: [dtmb5512, {DATA / 'bad' / 'ship_missing_key.yaml'}, "
+                          f"{DATA / 'dtmb5512_thesis_printed.yaml'}]\nmanoeuvres: [turning_circle_35_stbd]\n")
+    rc = main(["batch", str(p), "--out", str(tmp_path / "o")])
+    df = pd.read_csv(tmp_path / "o" / "summary.csv")
+    assert rc == 1 and list(df["status"]) == ["ok", "error", "diverged"]
+    assert "particulars.L_pp_m" in df.loc[1, "reason"] and "is required" in df.loc[1, "reason"]
+    assert "runaway" in df.loc[2, "reason"] and " at t = " in df.loc[2, "reason"]
+    assert df.loc[0, "tactical_diameter_L"] == pytest.approx(4.55, abs=0.01)
+    assert not list((tmp_path / "o").glob(".*tmp"))  # atomic writes leave no temporary files
+
+
+def test_bad_matrix_exit_2(tmp_path, capsys):
+    p = _matrix(tmp_path, "ships: [dtmb5512]\nmanoeuvres: [turning_circle_35_stbd]\noverrides: {rudder: [5]}\n")
+    assert main(["batch", str(p), "--out", str(tmp_path / "o")]) == 2
+    assert "overrides.rudder" in capsys.readouterr().err and not (tmp_path / "o").exists()
+
+
+def test_workers_give_the_same_summary(tmp_path, capsys):
+    p = _matrix(tmp_path, "ships: [dtmb5512, mariner]\nmanoeuvres: [initial_turning_10, zigzag_20_20_port]\n")
+    assert main(["batch", str(p), "--out", str(tmp_path / "serial")]) == 0
+    assert main(["batch", str(p), "--out", str(tmp_path / "par"), "--workers", "2"]) == 0
+    a = (tmp_path / "serial" / "summary.csv").read_text()
+    assert a == (tmp_path / "par" / "summary.csv").read_text()
+
+
+def test_sensitivity_of_a_linear_figure_against_its_analytic_derivative():
+    """Linear ship, 1° turn: steady r' = K'δ with K' = (Nv'Yδ' − Yv'Nδ')/C, C = Yv'Nr' − Nv'Yr'. Analytic
+    elasticities ∂ln K'/∂ln D against the batch's central differences (1 % step): within 1 % (the step's
+    O(s²) and the second-order speed terms)."""
+    ship, spec = load_ship(DATA / "linear_ship.yaml")
+    man = turning([1.0], approach_s=0, change=720, max_s=4000)
+    s = sweeps.sensitivity(ship, spec, man, names=["Yv", "Nv", "Yr", "Nr", "Nd"], step=0.01)
+    lin = analysis.linearise_analytic(ship, spec)
+    Yv, Nv, Yr, Nr, Yd, Nd = lin.Yv, lin.Nv, lin.Yr, lin.Nr, lin.Yd, lin.Nd
+    num, C = Nv * Yd - Yv * Nd, Yv * Nr - Nv * Yr
+    exact = {"Yv": Yv * (-Nd / num - Nr / C), "Nv": Nv * (Yd / num + Yr / C), "Yr": Yr * (Nv / C),
+             "Nr": Nr * (-Yv / C), "Nd": Nd * (-Yv / num)}
+    for d, e in exact.items():
+        got = s.elasticity[(d, "steady_yaw_rate_nd")]
+        print(d, "analytic", e, "batch", got)
+        assert got == pytest.approx(e, rel=0.01, abs=1e-3)
+
+
+def test_monte_carlo_reproducible_and_median_near_nominal(dtmb):
+    ship, spec = load_ship(ROOT / "ships" / "dtmb5512.yaml")
+    man = load_manoeuvre(MANOEUVRES / "turning_circle_35_stbd.yaml")
+    a = sweeps.monte_carlo(ship, spec, man, 60, 0.05, seed=7, chunk=25)
+    b = sweeps.monte_carlo(ship, spec, man, 60, 0.05, seed=7, chunk=60)
+    assert a.percentiles == b.percentiles and a.pass_share == b.pass_share  # same seed, any chunking
+    p5, p50, p95 = a.percentiles["tactical_diameter_L"]
+    assert p5 < a.nominal["tactical_diameter_L"] < p95
+    assert p50 == pytest.approx(a.nominal["tactical_diameter_L"], rel=0.05)
+    assert 0 <= a.pass_share["tactical diameter ≤ 5 L (35 deg starboard)"] <= 1
+    c = sweeps.monte_carlo(ship, spec, man, 60, 0.05, seed=8)
+    assert c.percentiles != a.percentiles
+
+
+def test_sensitivity_cli(tmp_path, capsys):
+    assert main(["sensitivity", "dtmb5512", "initial_turning_10", "--derivatives", "Yv,Nr", "--step", "5%",
+                 "--out", str(tmp_path)]) == 0
+    df = pd.read_csv(tmp_path / "sensitivity.csv")
+    assert set(df["derivative"]) == {"Yv", "Nr"}
+    assert df["elasticity"].abs().is_monotonic_decreasing
+    assert main(["sensitivity", "dtmb5512", "initial_turning_10", "--derivatives", "Yq"]) == 2
+    assert main(["sensitivity", "dtmb5512", "spiral_direct"]) == 2
