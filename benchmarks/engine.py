@@ -42,6 +42,59 @@ def manoeuvre(angles, dt=None):
                             **({"dt_s": dt} if dt else {})}, name="bench")
 
 
+def _chunk_worker(args):
+    angles, dt = args
+    from shipsim.io import load_ship as _load
+
+    ship, _ = _load(ROOT / "ships" / "mariner.yaml")
+    t0 = time.perf_counter()
+    simulate.integrate_manoeuvre(ship, manoeuvre(angles, dt))
+    return time.perf_counter() - t0
+
+
+def parallel_run(angles, workers: int, chunk: int = 1000):
+    """Wall time of the angles split in chunks over worker processes [s] (pool start-up excluded)."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    parts = [(angles[i:i + chunk], None) for i in range(0, len(angles), chunk)]
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        list(pool.map(_chunk_worker, [(angles[:2], None)] * workers))  # warm the workers
+        t0 = time.perf_counter()
+        list(pool.map(_chunk_worker, parts))
+        return time.perf_counter() - t0
+
+
+def summary_batch_peak_rss_mb(n: int) -> float:
+    """Peak RSS of a child process running a summary-only batch of n Mariner turning circles [MB]."""
+    import subprocess
+
+    code = (
+        "import resource, sys; sys.path.insert(0, %r)\n"
+        "from shipsim import batch\n"
+        "m = batch.Matrix(source='bench', ships=(%r,), manoeuvres=(%r,), rudder_deg=tuple(5 + 30 * i / (%d - 1) "
+        "for i in range(%d)), speed_m_s=(None,), dt_s=(None,), variants=((),))\n"
+        "rows = batch.run_matrix(m)\n"
+        "assert len(rows) == %d and all(r['status'] == 'ok' for r in rows)\n"
+        "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)\n"
+    ) % (str(ROOT), str(ROOT / "ships" / "mariner.yaml"), str(ROOT / "manoeuvres" / "turning_circle_35_stbd.yaml"),
+         n, n, n)
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    return float(out.stdout.strip().splitlines()[-1])
+
+
+def cli_wall(args, repeat: int = 3) -> float:
+    """Best wall time of `shipsim ARGS` from a cold process [s]."""
+    import subprocess
+
+    exe = str(Path(sys.executable).parent / "shipsim")
+    best = float("inf")
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        subprocess.run([exe, *args], capture_output=True, check=False, cwd=ROOT)
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
 def engine_run(ship, angles, dt=None):
     t0 = time.perf_counter()
     res, ctrl, dt = simulate.integrate_manoeuvre(ship, manoeuvre(angles, dt))
@@ -98,13 +151,30 @@ def main(argv=None) -> int:
     print(f"\nsolve_ivp RK45 rtol 1e-6 loop: {1e3 * t_ivp:9.2f} ms per manoeuvre (mean of {n_ivp})")
     print(f"engine N = 1                 : {1e3 * t_single:9.2f} ms per manoeuvre   "
           f"(target: no slower than solve_ivp; ratio solve_ivp/engine = {t_ivp / t_single:.2f})")
-    sizes = [100] if args.quick else [100, 1000]
+    sizes = [100] if args.quick else [100, 1000, 10000]
+    totals = {}
     for n in sizes:
-        dt_run, res, _ = engine_run(ship, np.linspace(5, 35, n))
+        if n > 1000:  # the trajectory of 10 000 runs would not fit the memory target: chunks of 1000
+            t0 = time.perf_counter()
+            for i in range(0, n, 1000):
+                engine_run(ship, np.linspace(5, 35, n)[i:i + 1000])
+            dt_run = time.perf_counter() - t0
+        else:
+            dt_run, res, _ = engine_run(ship, np.linspace(5, 35, n))
+        totals[n] = dt_run
         per = dt_run / n
         print(f"engine N = {n:<5d}             : {1e3 * per:9.3f} ms per manoeuvre   "
               f"total {dt_run:6.2f} s; {t_ivp / per:6.1f}x faster than the solve_ivp loop "
               f"(targets at N = 1000: <= 2 ms, >= 30x)")
+    if 10000 in totals:
+        expo = math.log(totals[10000] / totals[1000]) / math.log(10.0)
+        print(f"cost growth: exponent of total time vs N from 1000 to 10000 = {expo:.3f} (target 0.9-1.1)")
+        t2 = parallel_run(list(np.linspace(5, 35, 10000)), workers=2)
+        print(f"--workers 2, N = 10000       : {1e3 * t2 / 10000:9.3f} ms per manoeuvre (target <= 1 ms)")
+        print(f"peak RSS, summary-only batch of N = 10000: {summary_batch_peak_rss_mb(10000):.0f} MB (target <= 300 MB)")
+    if not args.quick:
+        print(f"CLI: `shipsim --help` {cli_wall(['--help']):.3f} s (target <= 0.3 s); `shipsim run` (default, "
+              f"no files) {cli_wall(['run', '--no-files'], 1):.2f} s (target <= 1.0 s)")
 
     print("\nAccuracy of the turning figures (35°) against DOP853 rtol 1e-10 (max relative error over "
           + ", ".join(FIGURES) + "):")

@@ -107,7 +107,7 @@ class Job:
     combos: list = field(default_factory=list)  # (variant, rudder magnitude or None)
 
 
-def plan(m: Matrix, chunk: int = 500) -> list:
+def plan(m: Matrix, chunk: int = 250) -> list:
     """The jobs of a matrix in deterministic order, each at most ``chunk`` combos."""
     jobs, order = [], 0
     for sp, mp, speed, dt in itertools.product(m.ships, m.manoeuvres, m.speed_m_s, m.dt_s):
@@ -186,7 +186,7 @@ def run_job(job: Job, keep_timeseries: bool = False) -> list:
     return rows
 
 
-def run_matrix(m: Matrix, workers: int = 1, keep_timeseries: bool = False, on_progress=None, chunk: int = 500):
+def run_matrix(m: Matrix, workers: int = 1, keep_timeseries: bool = False, on_progress=None, chunk: int = 250):
     """Every job of the matrix; rows in deterministic order. ``on_progress(done, total)`` after each job."""
     jobs = plan(m, chunk)
     results = {}

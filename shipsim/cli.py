@@ -226,7 +226,8 @@ def imo_check(ships: List[str] = typer.Argument(..., help="Ship files or bundled
 def batch(matrix: Path = typer.Argument(..., help="Batch matrix file (ships × manoeuvres × overrides)."),
           out: Path = typer.Option(Path("results/batch"), "--out", help="Output folder."),
           workers: int = typer.Option(1, "--workers", help="Worker processes."),
-          keep_timeseries: bool = typer.Option(False, "--keep-timeseries", help="Also write each run's time series.")):
+          keep_timeseries: bool = typer.Option(False, "--keep-timeseries", help="Also write each run's time series."),
+          plot: bool = typer.Option(False, "--plot", help="Overlay the runs of each ship and manoeuvre (shipsim[plot]).")):
     """Run a matrix; write summary.csv (one row per run, status ok/diverged/error). Exit 0 all ran, 1 some
     diverged or failed, 2 bad matrix."""
     from rich.progress import Progress
@@ -236,13 +237,19 @@ def batch(matrix: Path = typer.Argument(..., help="Batch matrix file (ships × m
 
     if workers < 1:
         _fail(InputError("must be >= 1", source="--workers", value=workers))
+    if plot:
+        try:
+            from shipsim import plots
+            plots._plt()
+        except ImportError as exc:
+            _fail(InputError(str(exc), source="--plot"))
     try:
         m = bt.parse_matrix(matrix)
     except InputError as exc:
         _fail(exc)
     with Progress(console=_console(stderr=True), transient=True) as prog:
         task = prog.add_task("batch", total=None)
-        rows = bt.run_matrix(m, workers=workers, keep_timeseries=keep_timeseries,
+        rows = bt.run_matrix(m, workers=workers, keep_timeseries=keep_timeseries or plot,
                              on_progress=lambda done, total: prog.update(task, completed=done, total=total))
     df = bt.summary_frame(rows)
     report.atomic_write_text(out / "summary.csv", df.to_csv(index=False, float_format="%.10g"))
@@ -251,6 +258,13 @@ def batch(matrix: Path = typer.Argument(..., help="Batch matrix file (ships × m
             if "_timeseries" in r:
                 report.atomic_write_text(out / "timeseries" / f"{k:05d}_{r['ship']}_{r['manoeuvre']}.csv",
                                          r["_timeseries"].to_csv(index=False, float_format="%.10g"))
+    if plot:
+        groups: dict = {}
+        for r in rows:
+            groups.setdefault((r["ship"], r["manoeuvre"]), []).append(r)
+        for (sh, mn), grp in groups.items():
+            if any("_timeseries" in r for r in grp):
+                plots.save(plots.batch_overlay(grp, f"{sh} — {mn}: {len(grp)} runs"), out / "plots" / f"{sh}_{mn}.png")
     counts = df["status"].value_counts().to_dict()
     _console().print(f"{len(df)} runs: " + ", ".join(f"{v} {k}" for k, v in sorted(counts.items()))
                      + f"; wrote {out / 'summary.csv'}")

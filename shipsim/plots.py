@@ -243,3 +243,39 @@ def to_base64_png(fig) -> str:
     fig.savefig(buf, format="png")
     _plt().close(fig)
     return base64.b64encode(buf.getvalue()).decode("ascii")
+
+
+def batch_overlay(rows, title: str):
+    """Overlaid tracks (turning circles, initial turning) or heading histories (others) of batch rows that
+    kept their time series, one line per run, labelled with its swept parameters."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(8, 7), dpi=100)
+    kind = rows[0]["manoeuvre"]
+    tracks = any(k in kind for k in ("turning", "initial"))
+    for r in rows:
+        ts = r.get("_timeseries")
+        if ts is None or r["status"] != "ok":
+            continue
+        lab = f"{r['run']}, {r['variant']}" + (f", δ {r['rudder_override_deg']:g}°" if r.get("rudder_override_deg") else "")
+        cmd = ts["delta_cmd_deg"].to_numpy()
+        k0 = int(np.nonzero(cmd != 0)[0][0]) if np.any(cmd != 0) else 0
+        if tracks:
+            p0 = math.radians(ts["psi_deg"].iloc[k0])
+            dx = ts["x_m"].to_numpy() - ts["x_m"].iloc[k0]
+            dy = ts["y_m"].to_numpy() - ts["y_m"].iloc[k0]
+            ax.plot(-dx * math.sin(p0) + dy * math.cos(p0), dx * math.cos(p0) + dy * math.sin(p0), lw=1, label=lab)
+        else:
+            t = ts["t_s"].to_numpy()
+            ax.plot(t - t[k0], ts["psi_deg"].to_numpy() - ts["psi_deg"].iloc[k0], lw=1, label=lab)
+    if tracks:
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_xlabel("transfer (starboard +) [m]")
+        ax.set_ylabel("advance [m]")
+    else:
+        ax.set_xlabel("time from the order [s]")
+        ax.set_ylabel("heading change [deg]")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7, loc="best")
+    ax.set_title(title, fontsize=9)
+    fig.tight_layout()
+    return fig

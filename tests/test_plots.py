@@ -124,3 +124,13 @@ def test_markdown_report(tmp_path, capsys):
     md = (tmp_path / "mariner_report.md").read_text()
     assert "**FAIL**" in md and "![turning_circle_35_stbd](mariner_turning_circle_35_stbd.png)" in md
     assert (tmp_path / "mariner_turning_circle_35_stbd.png").is_file()
+
+
+def test_batch_plot_overlays(tmp_path, capsys):
+    m = tmp_path / "m.yaml"
+    m.write_text("ships: [dtmb5512]\nmanoeuvres: [turning_circle_35_stbd, zigzag_10_10_stbd]\n"
+                 "overrides:\n  rudder_deg: [15, 35]\n")
+    assert main(["batch", str(m), "--out", str(tmp_path / "o"), "--plot"]) == 0
+    for name in ("dtmb5512_turning_circle_35_stbd.png", "dtmb5512_zigzag_10_10_stbd.png"):
+        img = matplotlib.image.imread(str(tmp_path / "o" / "plots" / name))
+        assert img.shape[:2] == (700, 800) and float(np.var(img[..., :3])) > 1e-3

@@ -25,6 +25,20 @@ RIGID_BODY = ("added_by_engine", "in_coefficients")
 RUDDER_SIGNS = ("positive_to_starboard", "positive_to_port")
 
 
+def sum_of_products(spec: str, C: np.ndarray, monos: np.ndarray) -> np.ndarray:
+    """einsum without BLAS, so every run's sum is accumulated in the same order whatever the batch size.
+
+    numpy's einsum vectorises over the runs (the last axis), except for a single run, where it would
+    vectorise over the monomials and change the order of the additions; a single run is therefore padded to
+    two. ``spec`` is 'km,mn->kn' or 'kmn,mn->kn'.
+    """
+    if monos.shape[1] == 1:
+        pad = np.repeat(monos, 2, axis=1)
+        Cp = np.repeat(C, 2, axis=2) if C.ndim == 3 else C
+        return np.einsum(spec, Cp, pad, optimize=False)[:, :1]
+    return np.einsum(spec, C, monos, optimize=False)
+
+
 def basis_area(basis: str, L: float, T: float) -> float:
     """Reference area L·A of the basis [m²]: L² for 'L2', L·T for 'LT'."""
     if basis == "L2":
@@ -100,10 +114,8 @@ class PolynomialHull:
         C = np.zeros((3, len(plan)))
         for k, row, coef in entries:
             C[row, k] += coef
-        used = [k for k in range(len(plan)) if np.any(C[:, k] != 0.0)]
         object.__setattr__(self, "_C", C)
         object.__setattr__(self, "_plan", tuple(plan))
-        object.__setattr__(self, "_coefs", tuple((k, C[:, k:k + 1].copy()) for k in used))
         object.__setattr__(self, "_const", const[:, None])
         object.__setattr__(self, "_area", area)
         object.__setattr__(self, "_sign", 1.0 if self.rudder_sign == "positive_to_starboard" else -1.0)
@@ -124,24 +136,28 @@ class PolynomialHull:
             A[rows[acc.force], cols[acc.variable]] -= value * scale
         return A
 
-    def monomials(self, kin: Kinematics) -> list:
-        """The monomials of u', v', r', δ_set in plan order, each of shape (N,) [-].
+    def monomials(self, kin: Kinematics) -> np.ndarray:
+        """The monomials of u', v', r', δ_set in plan order, as rows of an (M, N) array [-].
 
         A set whose positive δ turns the ship to port gets δ_set = −δ; its forces are already in ship axes.
         """
         U = kin.U
         var = ((kin.u - self.U0) / U, kin.v / U, kin.r * (self.L / U), self._sign * kin.delta)
-        monos = []
-        for parent, k in self._plan:
-            monos.append(var[k] if parent < 0 else monos[parent] * var[k])
+        monos = np.empty((len(self._plan), U.shape[0]))
+        for i, (parent, k) in enumerate(self._plan):
+            if parent < 0:
+                monos[i] = var[k]
+            else:
+                np.multiply(monos[parent], var[k], out=monos[i])
         return monos
 
     def nondimensional(self, kin: Kinematics):
-        """Nondimensional hull forces (X', Y', N') on the file's basis, each of shape (N,) [-]."""
-        monos = self.monomials(kin)
-        acc = np.broadcast_to(self._const, (3, kin.U.shape[0])).copy()
-        for k, c in self._coefs:  # X, Y and N at once: one (3, N) update per monomial, elementwise
-            acc += c * monos[k]
+        """Nondimensional hull forces (X', Y', N') on the file's basis, each of shape (N,) [-].
+
+        The sum over monomials is one einsum without BLAS (:func:`sum_of_products`), so a batch gives the
+        same bits as single runs (a BLAS matrix product would not guarantee that).
+        """
+        acc = sum_of_products("km,mn->kn", self._C, self.monomials(kin)) + self._const
         return acc[0], acc[1], acc[2]
 
     def forces(self, kin: Kinematics):

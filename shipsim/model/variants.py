@@ -14,7 +14,7 @@ import numpy as np
 
 from shipsim.model.base import Kinematics
 from shipsim.model.derivatives import Acceleration, parse_name
-from shipsim.model.hull import PolynomialHull
+from shipsim.model.hull import PolynomialHull, sum_of_products
 from shipsim.model.mass import rigid_body_mass_matrix
 
 
@@ -41,20 +41,13 @@ class VariedHull:
     per_run: bool = True
 
     def __post_init__(self):
-        Cr = self.C[:, :, self.run_variant]
-        used = [k for k in range(Cr.shape[1]) if np.any(Cr[:, k] != 0.0)]
-        object.__setattr__(self, "_Cr", Cr)
-        object.__setattr__(self, "_used", tuple(used))
+        object.__setattr__(self, "_Cr", np.ascontiguousarray(self.C[:, :, self.run_variant]))
         object.__setattr__(self, "_constr", self.const[:, self.run_variant])
 
     def forces(self, kin: Kinematics, rows=None):
         """Dimensional hull forces X [N], Y [N], N [N·m] of the runs ``rows`` (all runs when None)."""
         rows = slice(None) if rows is None else rows
-        monos = self.base.monomials(kin)
-        Cr = self._Cr[:, :, rows]
-        acc = self._constr[:, rows].copy()
-        for k in self._used:
-            acc += Cr[:, k] * monos[k]
+        acc = sum_of_products("kmn,mn->kn", self._Cr[:, :, rows], self.base.monomials(kin)) + self._constr[:, rows]
         q = self.base.half_rho_area * kin.U * kin.U
         return acc[0] * q, acc[1] * q, acc[2] * q * self.base.L
 
