@@ -40,6 +40,14 @@ mass:
     x_G_m: "[S]"
     k_zz_m: "[S] 0.25 L"
 
+windage:                   # above-water projected areas (needed only for wind)
+  A_F_m2: 0.0115           # estimated: about 0.09 B L_pp scaled from a frigate superstructure; not from [S]
+  A_L_m2: 0.0730           # estimated: about 0.024 L_pp^2 (same)
+  coefficients: generic    # C_X = -0.7 cos g, C_Y = -0.9 sin g, C_N = -0.1 sin 2g (shipsim.environment)
+  provenance:
+    A_F_m2: "estimated (no windage data in the sources): frontal area about 0.09 B L"
+    A_L_m2: "estimated (no windage data in the sources): lateral area about 0.024 L^2"
+
 steering_gear:
   max_angle_deg: 35.0
   max_rate_deg_s: 61.4     # 9.0 deg/s full scale [S] x sqrt(46.588) (Froude)

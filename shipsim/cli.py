@@ -36,6 +36,35 @@ def _fail(exc: InputError) -> None:
     raise typer.Exit(EXIT_BAD_INPUT)
 
 
+def _pair(text: str, option: str):
+    try:
+        a, b = (float(x) for x in text.split(","))
+    except ValueError:
+        raise InputError("must be two numbers 'SPEED,DIRECTION', e.g. 0.5,90", source=option, value=text) from None
+    if a < 0:
+        raise InputError("speed must be >= 0 [m/s]", source=option, value=text)
+    return a, b
+
+
+def _with_environment(man, current: str | None, wind: str | None):
+    """The manoeuvre with --current / --wind added to (or replacing those of) its environment block."""
+    import dataclasses
+    import math
+
+    from shipsim.environment import Current, Environment, Wind
+
+    if current is None and wind is None:
+        return man
+    env = man.environment or Environment()
+    if current is not None:
+        sp, to = _pair(current, "--current")
+        env = dataclasses.replace(env, current=Current(sp, math.radians(to)))
+    if wind is not None:
+        sp, fr = _pair(wind, "--wind")
+        env = dataclasses.replace(env, wind=Wind(sp, math.radians(fr)))
+    return dataclasses.replace(man, environment=env)
+
+
 def _console(stderr: bool = False):
     from rich.console import Console
 
@@ -50,7 +79,11 @@ def run(ship: str = typer.Argument(DEFAULT_SHIP, help="Ship file, or a bundled s
         as_json: bool = typer.Option(False, "--json", help="Print the figures as one JSON object on stdout."),
         no_files: bool = typer.Option(False, "--no-files", help="Write no CSV files."),
         plot: bool = typer.Option(False, "--plot", help="Also write a plot (needs matplotlib: shipsim[plot])."),
-        plot_format: str = typer.Option("png", "--plot-format", help="png or svg.")):
+        plot_format: str = typer.Option("png", "--plot-format", help="png or svg."),
+        current: Optional[str] = typer.Option(None, "--current", help="SPEED,TOWARDS: current [m/s], direction it "
+                                              "flows towards [deg from north]."),
+        wind: Optional[str] = typer.Option(None, "--wind", help="SPEED,FROM: wind [m/s], direction it comes from "
+                                           "[deg from north] (needs the ship's windage).")):
     """Simulate a manoeuvre and print its figures; write timeseries.csv and metrics.csv (and a plot)."""
     from shipsim import lint as lint_mod
     from shipsim import report, simulate
@@ -69,13 +102,17 @@ def run(ship: str = typer.Argument(DEFAULT_SHIP, help="Ship file, or a bundled s
     try:
         the_ship, spec = load_ship(_resolve(ship, "ships"))
         man = load_manoeuvre(_resolve(manoeuvre, "manoeuvres"))
+        man = _with_environment(man, current, wind)
     except InputError as exc:
         _fail(exc)
     err = _console(stderr=True)
     for f in (lint_mod.lint(the_ship, spec) if spec is not None else []):
         if f.level in ("error", "warning"):
             err.print(f"[yellow]lint {f.level}[/] {f.term}: {f.reason}")
-    result = simulate.run(the_ship, man, dt=dt)
+    try:
+        result = simulate.run(the_ship, man, dt=dt)
+    except InputError as exc:
+        _fail(exc)
     if as_json:
         report.print_json(report.run_json(result))
     else:
@@ -321,6 +358,48 @@ def sensitivity(ship: str = typer.Argument(..., help="Ship file, or a bundled sh
     if out is not None:
         report.atomic_write_text(out / ("monte_carlo.csv" if monte_carlo else "sensitivity.csv"),
                                  df.to_csv(index=False, float_format="%.10g"))
+    raise typer.Exit(EXIT_OK)
+
+
+@app.command("estimate-current")
+def estimate_current(timeseries: Path = typer.Argument(..., help="timeseries.csv of a turning circle (>= 720°)."),
+                     run_label: Optional[str] = typer.Option(None, "--run", help="Which run of the file."),
+                     as_json: bool = typer.Option(False, "--json", help="JSON on stdout.")):
+    """Estimate a uniform current from a turning test carried to at least 720° (MSC/Circ.1053 3.4.2)."""
+    import numpy as np
+    import pandas as pd
+
+    from shipsim import report
+    from shipsim.metrics import estimate_current as est, trajectory_from_frame
+
+    if not timeseries.is_file():
+        _fail(InputError("file not found", source=str(timeseries)))
+    try:
+        df = pd.read_csv(timeseries)
+    except Exception as exc:  # noqa: BLE001 - any unreadable CSV is bad input
+        _fail(InputError(f"not a readable CSV: {exc}", source=str(timeseries)))
+    need = {"t_s", "x_m", "y_m", "psi_deg", "u_m_s", "v_m_s", "r_deg_s", "delta_deg", "delta_cmd_deg"}
+    if not need <= set(df.columns):
+        _fail(InputError(f"needs the columns {', '.join(sorted(need))} (as written by shipsim run)",
+                         source=str(timeseries), value=sorted(set(df.columns))))
+    if "run" in df:
+        labels = list(dict.fromkeys(df["run"]))
+        pick = run_label or labels[0]
+        if pick not in labels:
+            _fail(InputError(f"no such run; the file has {', '.join(labels)}", source="--run", value=pick))
+        df = df[df["run"] == pick]
+    traj = trajectory_from_frame(df.reset_index(drop=True))
+    cmd = traj.delta_cmd
+    k0 = int(np.nonzero(cmd != 0)[0][0]) if np.any(cmd != 0) else 0
+    try:
+        e = est(traj, k0, int(np.sign(cmd[k0])) or 1)
+    except ValueError as exc:
+        _fail(InputError(str(exc), source=str(timeseries)))
+    if as_json:
+        report.print_json(e.to_dict())
+    else:
+        _console().print(f"current {e.speed_m_s:.4g} m/s towards {e.towards_deg:.1f}° "
+                         f"({e.pairs} pairs 360° apart, spread {e.spread_m_s:.2g} m/s)")
     raise typer.Exit(EXIT_OK)
 
 

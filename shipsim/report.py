@@ -56,11 +56,14 @@ def run_json(result) -> dict:
         d = {"run": run.label, "status": run.status}
         if run.status == "ok" and run.metrics is not None:
             d.update(run.metrics.to_dict())
+            if run.metrics_water is not None:
+                d["through_water"] = run.metrics_water.to_dict()
         elif run.status != "ok":
             d.update({"reason": run.reason, "diverged_time_s": run.diverged_time,
                       "diverged_state": run.diverged_state})
         runs.append(d)
-    head = {"ship": result.ship, "manoeuvre": result.manoeuvre, "type": result.type, "dt_s": result.dt_s}
+    head = {"ship": result.ship, "manoeuvre": result.manoeuvre, "type": result.type, "dt_s": result.dt_s,
+            "environment": result.environment}
     if result.summary is not None:
         head["spiral"] = result.summary.to_dict()
     if len(runs) == 1:
@@ -178,6 +181,13 @@ def print_run(result, ship, console=None) -> None:
         console.print(spiral_table(result, ship))
     for note in getattr(result.summary, "notes", ()):
         console.print(f"[yellow]note[/] {note}")
+    if result.environment != "calm water":
+        console.print(f"environment: {result.environment} (figures over ground)")
+    for run in result.runs:
+        w = run.metrics_water
+        if w is not None and hasattr(w, "tactical_diameter_m"):
+            console.print(f"{run.label} through the water: advance {w.advance_m:.4g} m, transfer {w.transfer_m:.4g} m, "
+                          f"tactical diameter {w.tactical_diameter_m:.4g} m")
     for run in result.runs:
         if run.status == "ok":
             for note in getattr(run.metrics, "notes", ()):
@@ -250,7 +260,8 @@ def print_imo(rep, console=None) -> None:
     console = console or Console()
     scale = f"λ = {rep.scale_ratio:g}" if rep.scale_ratio else "no scale ratio: as given"
     table = Table(title=f"MSC.137(76) — {rep.ship}", title_justify="left", caption_justify="left",
-                  caption=(f"test speed {rep.test_speed_m_s:.4g} m/s ({rep.speed_source}); {scale}; full scale "
+                  caption=(f"calm water (the standard conditions); test speed {rep.test_speed_m_s:.4g} m/s "
+                           f"({rep.speed_source}); {scale}; full scale "
                            f"L = {rep.L_full_m:.4g} m, V = {rep.V_full_m_s:.4g} m/s, L/V = {rep.L_over_V_s:.3g} s; "
                            f"turning circle at {rep.rudder_deg:g}°"))
     for col in ("criterion", "side", "value", "limit", "margin", "verdict", "paragraph"):

@@ -44,6 +44,7 @@ class Run:
     k_order: int
     diverged_time: float | None = None
     diverged_state: dict | None = None
+    metrics_water: object | None = None  # figures through the water, when there is a current
 
 
 @dataclass
@@ -56,6 +57,7 @@ class ManoeuvreResult:
     dt_s: float
     runs: list = field(default_factory=list)
     summary: object | None = None  # figures of the whole manoeuvre (spirals)
+    environment: str = "calm water"
 
     @property
     def diverged(self) -> bool:
@@ -121,11 +123,59 @@ def choose_dt(ship: Ship, manoeuvre, dt: float | None = None) -> float:
     return t_app / math.ceil(t_app / dt - 1e-9) if t_app > 0 else dt
 
 
-def _integrate(ship: Ship, ctrl, n_runs: int, n_steps: int, dt: float, X0=None):
+def environment_forces(ship, env):
+    """f(t, X) -> (X, Y, N) of wind and waves for this ship, or None when there are none."""
+    if env is None or (env.wind is None and env.waves is None):
+        return None
+    from shipsim import environment as envmod
+    from shipsim.errors import InputError
+
+    windage = ship.meta.get("windage")
+    if env.wind is not None and windage is None:
+        raise InputError("wind needs the ship's above-water areas: add a 'windage' section to the ship file",
+                         source=ship.name, key="windage")
+    if env.waves is not None and not (math.isfinite(getattr(ship, "B", math.nan)) and
+                                      math.isfinite(getattr(ship, "T", math.nan))):
+        raise InputError("waves need the ship's beam and draft (particulars.B_m, particulars.T_m)",
+                         source=ship.name, key="particulars")
+    cur = env.current
+
+    def forces(t, X):
+        psi, u, v = X[:, IPSI], X[:, IU], X[:, IV]
+        F = [np.zeros(len(X)), np.zeros(len(X)), np.zeros(len(X))]
+        if env.wind is not None:
+            ug, vg = u, v
+            if cur is not None:  # wind acts on the velocity over ground
+                cn, ce = cur.velocity(t)
+                c, s_ = np.cos(psi), np.sin(psi)
+                ug, vg = u + cn * c + ce * s_, v - cn * s_ + ce * c
+            for i, a in enumerate(envmod.wind_forces(env.wind, windage, ship.L, psi, ug, vg)):
+                F[i] = F[i] + a
+        if env.waves is not None:
+            for i, a in enumerate(envmod.wave_forces(env.waves, ship.L, ship.B, ship.T, t, psi)):
+                F[i] = F[i] + a
+        return F
+
+    return forces
+
+
+def _integrate(ship: Ship, ctrl, n_runs: int, n_steps: int, dt: float, X0=None, env=None):
     X0 = initial_states(ship, n_runs) if X0 is None else X0
+    extra = environment_forces(ship, env)
+    cur = env.current if env is not None else None
+    if extra is not None and not hasattr(ship, "body_forces"):
+        from shipsim.errors import InputError
+
+        raise InputError("a Nomoto model has no force balance: wind and waves need a derivative ship",
+                         source=ship.name)
 
     def f(t, X, C, h, rows):
-        return ship.derivatives(X, C[:, 0], h, C[:, 1], rows)
+        out = ship.derivatives(X, C[:, 0], h, C[:, 1], rows, extra=None if extra is None else extra(t, X))
+        if cur is not None:  # state velocities are through the water; positions over ground
+            cn, ce = cur.velocity(t)
+            out[:, IX] += cn
+            out[:, IY] += ce
+        return out
 
     return engine.integrate(f, X0, dt, n_steps, _WithRudderStart(ctrl), diverged=ship.runaway)
 
@@ -134,16 +184,28 @@ def integrate_manoeuvre(ship: Ship, manoeuvre, dt: float | None = None, X0: np.n
     """Run the engine for every run of ``manoeuvre`` at once; return (EngineResult, controller, dt)."""
     dt = choose_dt(ship, manoeuvre, dt)
     ctrl = manoeuvre.controller(ship.L, ship.U0, dt)
-    res = _integrate(ship, ctrl, len(manoeuvre.labels()), manoeuvre.n_steps(ship.L, ship.U0, dt), dt, X0)
+    res = _integrate(ship, ctrl, len(manoeuvre.labels()), manoeuvre.n_steps(ship.L, ship.U0, dt), dt, X0,
+                     env=getattr(manoeuvre, "environment", None))
     return res, ctrl, dt
 
 
-def trajectory_of(res: engine.EngineResult, i: int) -> Trajectory:
-    """Trajectory of run i up to its last valid sample."""
+def trajectory_of(res: engine.EngineResult, i: int, env=None) -> Trajectory:
+    """Trajectory of run i up to its last valid sample (over ground; current at the samples if any)."""
     n = res.last[i] + 1
     S = res.states[:n, i]
+    cn = ce = None
+    if env is not None and env.current is not None:
+        cn, ce = (np.broadcast_to(np.asarray(a, float), res.t[:n].shape).copy()
+                  for a in env.current.velocity(res.t[:n]))
     return Trajectory(t=res.t[:n], x=S[:, IX], y=S[:, IY], psi=S[:, IPSI], u=S[:, IU], v=S[:, IV],
-                      r=S[:, IR], delta=S[:, IDELTA], delta_cmd=res.controls[:n, i, 0])
+                      r=S[:, IR], delta=S[:, IDELTA], delta_cmd=res.controls[:n, i, 0], current_n=cn,
+                      current_e=ce)
+
+
+def through_water(traj: Trajectory, current) -> Trajectory:
+    """The same run seen from the water: the current's displacement taken off the positions."""
+    dn, de = current.displacement(traj.t)
+    return dataclasses.replace(traj, x=traj.x - dn, y=traj.y - de, current_n=None, current_e=None)
 
 
 def _run_metrics(ship: Ship, manoeuvre, ctrl, traj: Trajectory, i: int):
@@ -193,18 +255,25 @@ def _summary(ship: Ship, manoeuvre, ctrl, runs):
 def _results(ship: Ship, manoeuvre, ctrl, res: engine.EngineResult, dt: float, first: int = 0) -> ManoeuvreResult:
     """Figures of the runs first … first + len(labels) of an engine result, as one manoeuvre's result."""
     out = ManoeuvreResult(ship=ship.name, manoeuvre=manoeuvre.name, type=manoeuvre.type, dt_s=dt)
+    if getattr(manoeuvre, "environment", None) is not None:
+        out.environment = manoeuvre.environment.describe()
     k_order = getattr(ctrl, "n_order", 0)
+    env = getattr(manoeuvre, "environment", None)
     for i, label in enumerate(manoeuvre.labels()):
         g = first + i
-        traj = trajectory_of(res, g)
+        traj = trajectory_of(res, g, env)
         if res.status[g] == engine.DIVERGED:
             k = res.last[g]
             out.runs.append(Run(label=label, status="diverged", reason=res.reason[g], trajectory=traj,
                                 metrics=None, k_order=k_order, diverged_time=float(res.t[k]),
                                 diverged_state=ship.state_dict(res.states[k, g])))
             continue
+        water = None
+        if env is not None and env.current is not None:
+            water = _run_metrics(ship, manoeuvre, ctrl, through_water(traj, env.current), i)
         out.runs.append(Run(label=label, status="ok", reason="", trajectory=traj,
-                            metrics=_run_metrics(ship, manoeuvre, ctrl, traj, i), k_order=k_order))
+                            metrics=_run_metrics(ship, manoeuvre, ctrl, traj, i), k_order=k_order,
+                            metrics_water=water))
     out.summary = _summary(ship, manoeuvre, ctrl, out.runs)
     return out
 
@@ -220,7 +289,11 @@ def run_many(ship: Ship, manoeuvres, dt: float | None = None) -> list:
     ctrls = [m.controller(ship.L, ship.U0, dt) for m in manoeuvres]
     sizes = [len(m.labels()) for m in manoeuvres]
     comp = CompositeController(list(zip(ctrls, sizes)))
-    res = _integrate(ship, comp, comp.n, max(m.n_steps(ship.L, ship.U0, dt) for m in manoeuvres), dt)
+    envs = {id(getattr(m, "environment", None)) for m in manoeuvres}
+    if len(envs) > 1:
+        raise ValueError("manoeuvres integrated as one batch must share one environment")
+    res = _integrate(ship, comp, comp.n, max(m.n_steps(ship.L, ship.U0, dt) for m in manoeuvres), dt,
+                     env=getattr(manoeuvres[0], "environment", None))
     out, first = [], 0
     for m, c, n in zip(manoeuvres, ctrls, sizes):
         out.append(_results(ship, m, c, res, dt, first))

@@ -27,6 +27,9 @@ class Trajectory:
         Rudder angle, positive = starboard turn [rad].
     delta_cmd : ndarray
         Commanded rudder angle [rad].
+    current_n, current_e : ndarray or None
+        Earth-frame current at the samples (north, east) [m/s]; None in still water. u, v are through the
+        water; positions and ẋ, ẏ over ground.
     """
 
     t: np.ndarray
@@ -38,6 +41,8 @@ class Trajectory:
     r: np.ndarray
     delta: np.ndarray
     delta_cmd: np.ndarray
+    current_n: np.ndarray | None = None
+    current_e: np.ndarray | None = None
 
     @property
     def U(self) -> np.ndarray:
@@ -51,13 +56,15 @@ class Trajectory:
 
     @property
     def xdot(self) -> np.ndarray:
-        """dx/dt [m/s]."""
-        return self.u * np.cos(self.psi) - self.v * np.sin(self.psi)
+        """dx/dt over ground [m/s]."""
+        x = self.u * np.cos(self.psi) - self.v * np.sin(self.psi)
+        return x if self.current_n is None else x + self.current_n
 
     @property
     def ydot(self) -> np.ndarray:
-        """dy/dt [m/s]."""
-        return self.u * np.sin(self.psi) + self.v * np.cos(self.psi)
+        """dy/dt over ground [m/s]."""
+        y = self.u * np.sin(self.psi) + self.v * np.cos(self.psi)
+        return y if self.current_e is None else y + self.current_e
 
     def to_pandas(self):
         """DataFrame with units in the column names; angles in degrees."""
@@ -68,6 +75,7 @@ class Trajectory:
             "u_m_s": self.u, "v_m_s": self.v, "r_deg_s": np.degrees(self.r),
             "delta_deg": np.degrees(self.delta), "delta_cmd_deg": np.degrees(self.delta_cmd),
             "U_m_s": self.U, "drift_deg": np.degrees(self.drift),
+            "xdot_m_s": self.xdot, "ydot_m_s": self.ydot,
         })
 
 

@@ -62,7 +62,7 @@ class ImoReport:
     def to_dict(self) -> dict:
         return {"ship": self.ship, "test_speed_m_s": self.test_speed_m_s, "speed_source": self.speed_source,
                 "scale_ratio": self.scale_ratio, "L_full_m": self.L_full_m, "V_full_m_s": self.V_full_m_s,
-                "L_over_V_s": self.L_over_V_s, "turning_rudder_deg": self.rudder_deg,
+                "L_over_V_s": self.L_over_V_s, "turning_rudder_deg": self.rudder_deg, "environment": "calm water",
                 "verdict": "diverged" if self.diverged else ("pass" if self.passed else "fail"),
                 "criteria": [r.to_dict() for r in self.results], "warnings": list(self.warnings)}
 

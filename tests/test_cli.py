@@ -109,4 +109,6 @@ def test_every_bundled_manoeuvre_runs(ship, man, capsys):
 
 
 def test_every_bundled_manoeuvre_is_tested():
-    assert {p.stem for p in (ROOT / "manoeuvres").glob("*.yaml")} == set(TYPE_KEYS)
+    """Every bundled calm-water manoeuvre is run above; the environment example in tests/test_environment.py."""
+    assert {p.stem for p in (ROOT / "manoeuvres").glob("*.yaml")} == set(TYPE_KEYS) | {
+        "turning_circle_35_stbd_current_wind_waves"}

@@ -201,6 +201,32 @@ def _steering_gear(sg: Section) -> SteeringGear:
     return SteeringGear(max_angle=max_angle, max_rate=max_rate, time_constant=tc)
 
 
+def _windage(sec: Section | None):
+    """Optional above-water areas and wind coefficients (generic set or a table over 0…180°)."""
+    if sec is None:
+        return None
+    from shipsim.environment import Windage
+
+    A_F = sec.number("A_F_m2", gt=0, unit="m²")
+    A_L = sec.number("A_L_m2", gt=0, unit="m²")
+    coeff = sec.raw("coefficients")
+    if coeff == "generic":
+        out = Windage(A_F, A_L)
+    else:
+        t = Section(coeff, sec.source, sec.key("coefficients"))
+        g = t.number_list("gamma_deg", min_len=2)
+        if g[0] != 0 or g[-1] != 180 or any(b <= a for a, b in zip(g, g[1:])):
+            raise t.error("gamma_deg", "must rise strictly from 0 (head wind) to 180 (stern wind)", g)
+        cols = [t.number_list(k, min_len=len(g)) for k in ("CX", "CY", "CN")]
+        if any(len(c_) != len(g) for c_ in cols):
+            raise t.error(None, "CX, CY, CN need one value per gamma_deg")
+        t.finish()
+        out = Windage(A_F, A_L, tuple(math.radians(x) for x in g), *map(tuple, cols))
+    _provenance(sec)
+    sec.finish()
+    return out
+
+
 def parse_ship(data: dict, source: str = "<ship>", name: str | None = None):
     """Validate a ship mapping; return ``(Ship, HullSpec)`` — or ``(NomotoShip, None)`` for a file with a
     ``nomoto`` section instead of ``hull``.
@@ -262,6 +288,7 @@ def parse_ship(data: dict, source: str = "<ship>", name: str | None = None):
 
     gear = _steering_gear(top.section("steering_gear"))
 
+    windage = _windage(top.section("windage", required=False))
     hull, spec = parse_hull(top.section("hull"), L, T, rho, U0)
     components = [hull]
     for csec in top.sections("components", required=False):
@@ -275,7 +302,7 @@ def parse_ship(data: dict, source: str = "<ship>", name: str | None = None):
         ship = Ship(name=name or Path(source).stem, L=L, B=B or float("nan"), T=T or float("nan"), rho=rho,
                     U0=U0, m=m, x_G=x_G, I_z=I_z, components=tuple(components), rigid_body=spec.rigid_body,
                     gear=gear, added_mass=hull.added_mass(), scale_ratio=lam, displacement=disp,
-                    meta={"title": title, "C_B": cb, "ship_type": kind, "GM_m": GM, "BG_m": BG,
+                    meta={"title": title, "C_B": cb, "ship_type": kind, "GM_m": GM, "BG_m": BG, "windage": windage,
                           "provenance": {**prov_p, **prov_m}})
     except ValueError as exc:
         raise InputError(str(exc), source=source, key="hull.derivatives") from None

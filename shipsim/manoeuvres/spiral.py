@@ -58,6 +58,7 @@ class DirectSpiral:
     steady: SteadyRule
     dt_s: float | None = None
     type: str = "spiral"
+    environment: object = None
 
     def controller(self, L, U0, dt):
         return DirectSpiralController(np.radians(self.rudder_deg), int(round(self.approach.seconds(L, U0) / dt)),
@@ -150,6 +151,7 @@ class ReverseSpiral:
     approach: Duration = Duration(0.0, "s")
     dt_s: float | None = None
     type: str = "reverse_spiral"
+    environment: object = None
 
     def controller(self, L, U0, dt):
         return ReverseSpiralController(np.asarray(self.yaw_rate_nd, float), self.gain, dt, L, U0)
@@ -201,6 +203,7 @@ class PullOut:
     after: Duration
     dt_s: float | None = None
     type: str = "pull_out"
+    environment: object = None
 
     def controller(self, L, U0, dt):
         n0 = int(round(self.approach.seconds(L, U0) / dt))

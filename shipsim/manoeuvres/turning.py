@@ -37,6 +37,7 @@ class TurningCircle:
     max_duration: Duration
     dt_s: float | None = None
     type: str = "turning_circle"
+    environment: object = None
 
     def controller(self, L: float, U0: float, dt: float) -> "TurningController":
         """The controller for a ship of length L [m] and speed U0 [m/s] at step dt [s]."""
@@ -123,6 +124,7 @@ class InitialTurning:
     max_duration: Duration
     dt_s: float | None = None
     type: str = "initial_turning"
+    environment: object = None
 
     def controller(self, L: float, U0: float, dt: float) -> TurningController:
         n_order = int(round(self.approach.seconds(L, U0) / dt))

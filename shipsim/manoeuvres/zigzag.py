@@ -65,6 +65,7 @@ class ZigZag:
     max_duration: Duration
     dt_s: float | None = None
     type: str = "zigzag"
+    environment: object = None
 
     def controller(self, L: float, U0: float, dt: float) -> "ZigZagController":
         n_order = int(round(self.approach.seconds(L, U0) / dt))

@@ -213,11 +213,14 @@ class Ship(ShipBase):
         return Fx, Fy, Fn
 
     def derivatives(self, X: np.ndarray, delta_cmd: np.ndarray, dt: float, delta_start=None,
-                    rows=None) -> np.ndarray:
+                    rows=None, extra=None) -> np.ndarray:
         """dX/dt for states X (N, 7) under rudder commands δ_c (N,) [rad]; dt is the step [s];
         delta_start the rudder angle at the start of the step [rad] (see :class:`SteeringGear`); rows the run
-        indices of X's rows (used by ships whose parameters differ per run, see shipsim.model.variants)."""
+        indices of X's rows (used by ships whose parameters differ per run, see shipsim.model.variants);
+        extra external forces (X [N], Y [N], N [N·m]) such as wind and waves."""
         Fx, Fy, Fn = self.body_forces(X, rows)
+        if extra is not None:
+            Fx, Fy, Fn = Fx + extra[0], Fy + extra[1], Fn + extra[2]
         Mi = self._Minv if rows is None or self._Minv.ndim == 2 else self._Minv[:, :, rows]
         out = np.empty_like(X)
         psi, u, v = X[:, IPSI], X[:, IU], X[:, IV]
