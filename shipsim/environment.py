@@ -150,8 +150,9 @@ def wave_components(kind: str, Hs: float, Tp: float, n: int = 50, seed: int = 0)
     return tuple(a), tuple(w), tuple(ph)
 
 
-def wave_forces(waves: Waves, L: float, B: float, T: float, t: float, psi):
-    """First-order (seed 003 eqs. 17–19) plus mean-drift wave X, Y [N], N [N·m] at time t [s], heading ψ."""
+def wave_forces(waves: Waves, L: float, B: float, T: float, t, psi):
+    """First-order (seed 003 eqs. 17–19) plus mean-drift wave X, Y [N], N [N·m] at time t [s] (a scalar, or
+    one time per row of ψ), heading ψ [rad]."""
     beta = waves.direction - psi  # wave direction relative to the heading
     a = np.asarray(waves.amplitude)
     if a.size == 0:
@@ -159,8 +160,9 @@ def wave_forces(waves: Waves, L: float, B: float, T: float, t: float, psi):
         return z, z, z
     w = np.asarray(waves.omega)
     k = w * w / G
-    s_i = a * k * np.sin(w * t + np.asarray(waves.phase))  # slopes
-    S1, S2 = float(np.sum(s_i)), float(np.sum(k * k * s_i))
+    tc = np.reshape(np.asarray(t, float), (-1, 1))
+    s_i = a * k * np.sin(w * tc + np.asarray(waves.phase))  # slopes, one row per time
+    S1, S2 = s_i.sum(axis=1), (k * k * s_i).sum(axis=1)
     rgBLT = waves.rho * G * B * L * T
     X = rgBLT * np.cos(beta) * S1
     Y = -rgBLT * np.sin(beta) * S1

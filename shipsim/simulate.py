@@ -141,6 +141,7 @@ def environment_forces(ship, env):
     cur = env.current
 
     def forces(t, X):
+        t = np.reshape(np.asarray(t, float), -1)  # one time, or one per row (a step split at an event)
         psi, u, v = X[:, IPSI], X[:, IU], X[:, IV]
         F = [np.zeros(len(X)), np.zeros(len(X)), np.zeros(len(X))]
         if env.wind is not None:
@@ -172,7 +173,7 @@ def _integrate(ship: Ship, ctrl, n_runs: int, n_steps: int, dt: float, X0=None, 
     def f(t, X, C, h, rows):
         out = ship.derivatives(X, C[:, 0], h, C[:, 1], rows, extra=None if extra is None else extra(t, X))
         if cur is not None:  # state velocities are through the water; positions over ground
-            cn, ce = cur.velocity(t)
+            cn, ce = cur.velocity(np.reshape(np.asarray(t, float), -1))
             out[:, IX] += cn
             out[:, IY] += ce
         return out

@@ -125,3 +125,12 @@ def test_bundled_environment_file_and_cli_options(capsys):
     assert json.loads(capsys.readouterr().out)["environment"].startswith("current 0.1 m/s towards 90")
     assert main(["run", "--current", "fast"]) == 2
     assert main(["run", "mariner", "--wind", "5,0"]) == 2  # the Mariner file has no windage
+
+
+def test_zigzag_in_wind_and_waves_from_the_bundled_file(dtmb):
+    """The environment's effect is visible in the zig-zag figures (the calm 10/10 first overshoot is 2.77°)."""
+    man = load_manoeuvre(MANOEUVRES / "zigzag_10_10_stbd_current_wind_waves.yaml")
+    wet = simulate.run(dtmb, man).runs[0].metrics
+    calm = simulate.run(dtmb, dataclasses.replace(man, environment=None)).runs[0].metrics
+    print("overshoots calm", calm.overshoots_deg, "in wind and waves", wet.overshoots_deg)
+    assert len(wet.overshoots_deg) == 4 and wet.overshoots_deg != pytest.approx(calm.overshoots_deg, abs=1e-3)
