@@ -36,6 +36,31 @@ def _fail(exc: InputError) -> None:
     raise typer.Exit(EXIT_BAD_INPUT)
 
 
+def _load_ship(ship: str, needs_derivatives: str | None = None):
+    """(Ship, HullSpec) of a file or bundled name; exit 2 on bad input, or when ``needs_derivatives`` (the
+    reason) is given and the file is a Nomoto model."""
+    from shipsim.io import load_ship
+
+    try:
+        the_ship, spec = load_ship(_resolve(ship, "ships"))
+    except InputError as exc:
+        _fail(exc)
+    if needs_derivatives and spec is None:
+        _fail(InputError(f"is a Nomoto model: {needs_derivatives}", source=ship))
+    return the_ship, spec
+
+
+def _require_plots(source: str):
+    """The plots module, or exit 2 with the install hint when matplotlib is missing."""
+    try:
+        from shipsim import plots
+
+        plots._plt()
+    except ImportError as exc:
+        _fail(InputError(str(exc), source=source))
+    return plots
+
+
 def _pair(text: str, option: str):
     try:
         a, b = (float(x) for x in text.split(","))
@@ -87,22 +112,16 @@ def run(ship: str = typer.Argument(DEFAULT_SHIP, help="Ship file, or a bundled s
     """Simulate a manoeuvre and print its figures; write timeseries.csv and metrics.csv (and a plot)."""
     from shipsim import lint as lint_mod
     from shipsim import report, simulate
-    from shipsim.io import load_manoeuvre, load_ship
+    from shipsim.io import load_manoeuvre
 
     if dt is not None and not dt > 0:
         _fail(InputError("must be a positive step [s]", source="--dt", value=dt))
     if plot_format not in ("png", "svg"):
         _fail(InputError("must be 'png' or 'svg'", source="--plot-format", value=plot_format))
-    if plot:
-        try:
-            from shipsim import plots
-            plots._plt()
-        except ImportError as exc:
-            _fail(InputError(str(exc), source="--plot"))
+    plots = _require_plots("--plot") if plot else None
+    the_ship, spec = _load_ship(ship)
     try:
-        the_ship, spec = load_ship(_resolve(ship, "ships"))
-        man = load_manoeuvre(_resolve(manoeuvre, "manoeuvres"))
-        man = _with_environment(man, current, wind)
+        man = _with_environment(load_manoeuvre(_resolve(manoeuvre, "manoeuvres")), current, wind)
     except InputError as exc:
         _fail(exc)
     err = _console(stderr=True)
@@ -138,14 +157,8 @@ def check(ship: str = typer.Argument(..., help="Ship file, or a bundled ship nam
     """Lint a ship's derivative set: symmetry, signs, levers, mass, stability index."""
     from shipsim import lint as lint_mod
     from shipsim import report
-    from shipsim.io import load_ship
 
-    try:
-        the_ship, spec = load_ship(_resolve(ship, "ships"))
-    except InputError as exc:
-        _fail(exc)
-    if spec is None:
-        _fail(InputError("is a Nomoto model: it has no derivative set to lint", source=ship))
+    the_ship, spec = _load_ship(ship, "it has no derivative set to lint")
     findings = lint_mod.lint(the_ship, spec)
     if as_json:
         report.print_json(report.clean_json({"ship": the_ship.name, "findings": [f.to_dict() for f in findings]}))
@@ -167,16 +180,10 @@ def analyze(ship: str = typer.Argument(..., help="Ship file, or a bundled ship n
             order: int = typer.Option(2, "--order", help="Order of the --to-nomoto model (1 or 2).")):
     """Linear analysis at U0: stability (A, B, C, roots, levers), Nomoto K and T, linear steady turning."""
     from shipsim import analysis, report
-    from shipsim.io import load_ship
 
     if order not in (1, 2):
         _fail(InputError("must be 1 or 2", source="--order", value=order))
-    try:
-        the_ship, spec = load_ship(_resolve(ship, "ships"))
-    except InputError as exc:
-        _fail(exc)
-    if spec is None:
-        _fail(InputError("is already a Nomoto model; analyze needs a derivative ship", source=ship))
+    the_ship, spec = _load_ship(ship, "analyze needs a derivative ship")
     a = analysis.analyze(the_ship, spec)
     if as_json:
         report.print_json(report.clean_json(a.to_dict()))
@@ -196,19 +203,11 @@ def report_cmd(ship: str = typer.Argument(..., help="Ship file, or a bundled shi
                dt: Optional[float] = typer.Option(None, "--dt", help="Integration step [s].")):
     """One page for a design review: particulars and conventions, analyze, imo-check, plots."""
     from shipsim import shipreport
-    from shipsim.io import load_ship
 
     if fmt not in ("html", "md"):
         _fail(InputError("must be 'html' or 'md'", source="--format", value=fmt))
-    try:
-        from shipsim import plots
-        plots._plt()
-    except ImportError as exc:
-        _fail(InputError(str(exc), source="report"))
-    try:
-        the_ship, spec = load_ship(_resolve(ship, "ships"))
-    except InputError as exc:
-        _fail(exc)
+    _require_plots("report")
+    the_ship, spec = _load_ship(ship)
     path = shipreport.write_report(the_ship, spec, out, fmt, dt=dt)
     _console().print(f"wrote {path}")
     raise typer.Exit(EXIT_OK)
@@ -274,12 +273,7 @@ def batch(matrix: Path = typer.Argument(..., help="Batch matrix file (ships × m
 
     if workers < 1:
         _fail(InputError("must be >= 1", source="--workers", value=workers))
-    if plot:
-        try:
-            from shipsim import plots
-            plots._plt()
-        except ImportError as exc:
-            _fail(InputError(str(exc), source="--plot"))
+    plots = _require_plots("--plot") if plot else None
     try:
         m = bt.parse_matrix(matrix)
     except InputError as exc:
@@ -321,19 +315,17 @@ def sensitivity(ship: str = typer.Argument(..., help="Ship file, or a bundled sh
                 as_json: bool = typer.Option(False, "--json", help="JSON on stdout.")):
     """Elasticities ∂ln(figure)/∂ln(derivative) by central differences in one batch; or Monte Carlo."""
     from shipsim import report, sweeps
-    from shipsim.io import load_manoeuvre, load_ship
+    from shipsim.io import load_manoeuvre
 
     try:
         s = float(step.rstrip("%")) / (100.0 if step.endswith("%") else 1.0)
     except ValueError:
         _fail(InputError("must be a number or a percentage, e.g. 5%", source="--step", value=step))
+    the_ship, spec = _load_ship(ship, "no derivatives to vary")
     try:
-        the_ship, spec = load_ship(_resolve(ship, "ships"))
         man = load_manoeuvre(_resolve(manoeuvre, "manoeuvres"))
     except InputError as exc:
         _fail(exc)
-    if spec is None:
-        _fail(InputError("is a Nomoto model: no derivatives to vary", source=ship))
     names = None if (all_ or derivatives is None) else [n.strip() for n in derivatives.split(",") if n.strip()]
     try:
         if monte_carlo is not None:

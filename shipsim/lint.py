@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass
 
-from shipsim.model.derivatives import Acceleration, Monomial, parse_name
+from shipsim.model.derivatives import Monomial, parse_name
 from shipsim.model.hull import PolynomialHull, basis_area
 from shipsim.model.rudder import Rudder
 from shipsim.model.ship import Ship

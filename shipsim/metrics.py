@@ -356,7 +356,6 @@ def zigzag_metrics(traj: Trajectory, k_first: int, heading_deg: float, first_sid
     trig = math.radians(heading_deg)
     e = traj.psi - traj.psi[k_first]
     r = traj.r
-    xd, yd = traj.xdot, traj.ydot
     t0 = float(traj.t[k_first])
     times, ks = [t0], [k_first]
     side = first_side

@@ -9,7 +9,7 @@ import numpy as np
 
 from shipsim import engine
 from shipsim import metrics as mt
-from shipsim.model.ship import IDELTA, IPSI, IR, IU, IV, IX, IY, N_STATE, Ship
+from shipsim.model.ship import IDELTA, IPSI, IR, IU, IV, IX, IY, Ship
 from shipsim.trajectory import Trajectory
 
 

@@ -14,7 +14,6 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from shipsim import imo, simulate
-from shipsim.model.derivatives import Acceleration, parse_name
 from shipsim.model.variants import varied_ship
 
 REPEATED_FIELDS = {"turning_circle": ("rudder_deg",), "initial_turning": ("rudder_deg",),

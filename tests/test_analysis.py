@@ -1,6 +1,4 @@
 """Linear analysis and Nomoto models (seed 000, seed 001) cross-checked against the simulator."""
-import copy
-import dataclasses
 import math
 
 import numpy as np

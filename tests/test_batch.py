@@ -1,7 +1,6 @@
 """Batch matrices, sensitivities and Monte Carlo (issue: batch runs, sweeps and sensitivity)."""
 import math
 
-import numpy as np
 import pandas as pd
 import pytest
 

@@ -7,7 +7,7 @@ import pytest
 
 from shipsim import simulate
 from shipsim.cli import main
-from shipsim.environment import Current, Environment, Waves, Wind, Windage, wave_components, wave_forces, wind_forces
+from shipsim.environment import Current, Environment, Waves, Wind, Windage, wave_components, wind_forces
 from shipsim.io import load_manoeuvre
 from shipsim.metrics import estimate_current
 from conftest import MANOEUVRES, turning

@@ -1,6 +1,5 @@
 """Plots and the ship report: produced headless for both bundled ships, not blank, labelled with the figures."""
 import builtins
-import math
 import re
 from html.parser import HTMLParser
 

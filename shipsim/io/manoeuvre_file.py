@@ -3,7 +3,6 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from shipsim.errors import InputError
 from shipsim.io.schema import Section, read_yaml
 from shipsim.manoeuvres import (TYPES, DirectSpiral, Duration, InitialTurning, PullOut, ReverseSpiral,
                                  SteadyRule, TurningCircle, ZigZag)

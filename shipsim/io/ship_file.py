@@ -149,14 +149,20 @@ def parse_cross_flow(sec: Section, L: float, T: float | None, rho: float) -> Cro
     return CrossFlowDrag(stations=tuple(stations), draft=tuple(draft), cd=tuple(cd), mode=mode, rho=rho)
 
 
-def parse_nomoto_ship(data: dict, source: str, name: str | None):
-    """A ship described by Nomoto indices (see :mod:`shipsim.model.nomoto`); returns ``(NomotoShip, None)``."""
-    from shipsim.model.nomoto import NomotoShip
-
+def _header(data, source: str):
+    """The top-level Section, its required title and the optional free-text sources and notes."""
     top = Section(data, source)
     title = top.string("title")
     top.raw("sources", required=False)
     top.raw("notes", required=False)
+    return top, title
+
+
+def parse_nomoto_ship(data: dict, source: str, name: str | None):
+    """A ship described by Nomoto indices (see :mod:`shipsim.model.nomoto`); returns ``(NomotoShip, None)``."""
+    from shipsim.model.nomoto import NomotoShip
+
+    top, title = _header(data, source)
     p = top.section("particulars")
     L = p.number("L_pp_m", gt=0, unit="m")
     U0 = p.number("U0_m_s", gt=0, unit="m/s")
@@ -242,10 +248,7 @@ def parse_ship(data: dict, source: str = "<ship>", name: str | None = None):
     """
     if isinstance(data, dict) and "nomoto" in data:
         return parse_nomoto_ship(data, source, name)
-    top = Section(data, source)
-    title = top.string("title")
-    top.raw("sources", required=False)
-    top.raw("notes", required=False)
+    top, title = _header(data, source)
     p = top.section("particulars")
     L = p.number("L_pp_m", gt=0, unit="m")
     B = p.number("B_m", required=False, gt=0, unit="m")

@@ -17,7 +17,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from shipsim.model.base import Kinematics
-from shipsim.model.derivatives import Acceleration, Monomial
 
 BASES = ("L2", "LT")
 FACTORIALS = ("explicit", "absorbed")

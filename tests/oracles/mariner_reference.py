@@ -8,7 +8,6 @@ prime-I basis, rigid-body terms inside the coefficients, positive δ to port, ac
 """
 import math
 
-import numpy as np
 from scipy.integrate import solve_ivp
 
 L, U0, RHO = 160.93, 7.7175, 1025.0
