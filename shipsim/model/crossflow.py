@@ -71,7 +71,7 @@ class CrossFlowDrag:
         a, b = xs[:-1], xs[1:]
         Ta, Tb = np.asarray(self.draft[:-1]), np.asarray(self.draft[1:])
         Ca, Cb = np.asarray(self.cd[:-1]), np.asarray(self.cd[1:])
-        with np.errstate(divide="ignore", invalid="ignore"):
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             x0 = np.where(r != 0.0, -v / r, np.inf)
         c = np.clip(x0, a, b)  # kink inside the segment, or an end
         FY = np.zeros(np.broadcast(v, r).shape[:-1])
@@ -92,7 +92,7 @@ class CrossFlowDrag:
         """Closed form for uniform g (yaw-only part when mode is 'yaw_only'): on each side of the kink w = v + x r keeps its sign, so the integrand
         is ±w² (±x w²), integrated exactly as polynomials — no division by r, exact at r = 0."""
         a, b = float(self._xs[0]), float(self._xs[-1])
-        with np.errstate(divide="ignore", invalid="ignore"):
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             x0 = np.where(r != 0.0, -v / r, b)
         c = np.clip(x0, a, b)
         vv, vr, rr = v * v, v * r, r * r
