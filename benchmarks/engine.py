@@ -65,7 +65,9 @@ def parallel_run(angles, workers: int, chunk: int = 1000):
 
 
 def summary_batch_peak_rss_mb(n: int) -> float:
-    """Peak RSS of a child process running a summary-only batch of n Mariner turning circles [MB]."""
+    """Peak RSS of a child process running a summary-only batch of n Mariner turning circles [MB].
+
+    Read from the child's own VmHWM (ru_maxrss would include the parent's image from before the exec)."""
     import subprocess
 
     code = (
@@ -75,7 +77,8 @@ def summary_batch_peak_rss_mb(n: int) -> float:
         "for i in range(%d)), speed_m_s=(None,), dt_s=(None,), variants=((),))\n"
         "rows = batch.run_matrix(m)\n"
         "assert len(rows) == %d and all(r['status'] == 'ok' for r in rows)\n"
-        "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)\n"
+        "hwm = [l for l in open('/proc/self/status') if l.startswith('VmHWM')]\n"
+        "print(int(hwm[0].split()[1]) / 1024 if hwm else resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)\n"
     ) % (str(ROOT), str(ROOT / "ships" / "mariner.yaml"), str(ROOT / "manoeuvres" / "turning_circle_35_stbd.yaml"),
          n, n, n)
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)

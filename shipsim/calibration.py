@@ -5,7 +5,6 @@ Calibrations are documented as such in the ship files; tools/calibrate_dtmb5512.
 from __future__ import annotations
 
 import copy
-import math
 
 import numpy as np
 
@@ -70,7 +69,3 @@ def tactical_diameter_L(ship, manoeuvre) -> float:
     res = simulate.run(ship, manoeuvre)
     m = res.runs[0].metrics
     return float("nan") if m is None else m.tactical_diameter_m / ship.L
-
-
-def rad(x: float) -> float:
-    return math.radians(x)

@@ -93,6 +93,8 @@ class _WithRudderStart:
 
     def __init__(self, ctrl):
         self.ctrl = ctrl
+        if hasattr(ctrl, "event_time"):  # only manoeuvres with in-step events expose it to the engine
+            self.event_time = ctrl.event_time
 
     def controls(self, t, X, idx):
         cmd = np.asarray(self.ctrl.controls(t, X, idx), float).reshape(len(idx))
@@ -100,11 +102,6 @@ class _WithRudderStart:
 
     def stop(self, t, X, idx):
         return self.ctrl.stop(t, X, idx)
-
-    def __getattr__(self, name):  # event_time, when the manoeuvre has events
-        if name == "event_time" and hasattr(self.ctrl, "event_time"):
-            return self.ctrl.event_time
-        raise AttributeError(name)
 
     def on_event(self, te, Xe, idx):
         cmd = np.asarray(self.ctrl.on_event(te, Xe, idx), float).reshape(len(idx))
