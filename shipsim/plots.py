@@ -33,6 +33,18 @@ def _title(result, ship, what: str) -> str:
     return f"{name}\n{what} — {result.manoeuvre}, U0 = {ship.U0:.4g} m/s, dt = {result.dt_s:.4g} s"
 
 
+def _finish(fig, ax, title: str, xlabel: str, ylabel: str, legend_loc: str = "best", labels=()):
+    """Axis labels, grid, legend, title; the dimension labels drawn (for the tests); tight layout."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8, loc=legend_loc)
+    ax.set_title(title, fontsize=9)
+    fig.dimension_labels = list(labels)
+    fig.tight_layout()
+    return fig
+
+
 def hull_outline(L: float, B: float):
     """Waterplane outline in body axes (x forward, y starboard) [m]: parallel body, pointed bow, transom."""
     xs = np.concatenate([np.linspace(-0.5, 0.2, 8), 0.2 + 0.3 * np.sin(np.linspace(0, np.pi / 2, 12))])
@@ -155,14 +167,8 @@ def spiral_plot(result, ship):
         ax.plot([q["delta_deg"] for q in pts], [q["r_nd"] for q in pts], "o-", ms=4, label="reverse spiral")
     ax.axhline(0, color="k", lw=0.5)
     ax.axvline(0, color="k", lw=0.5)
-    ax.set_xlabel("rudder angle δ [deg] (+ starboard)")
-    ax.set_ylabel("r' = rL/U [-]")
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8)
-    ax.set_title(_title(result, ship, f"{sm.kind} spiral"), fontsize=9)
-    fig.dimension_labels = []
-    fig.tight_layout()
-    return fig
+    return _finish(fig, ax, _title(result, ship, f"{sm.kind} spiral"), "rudder angle δ [deg] (+ starboard)",
+                   "r' = rL/U [-]")
 
 
 def pull_out_plot(result, ship):
@@ -175,14 +181,7 @@ def pull_out_plot(result, ship):
         tr = run.trajectory
         ax.plot(tr.t, np.degrees(tr.r), label=f"{run.label}: residual {run.metrics.residual_yaw_rate_deg_s:.3f} °/s")
     ax.axhline(0, color="k", lw=0.5)
-    ax.set_xlabel("time [s]")
-    ax.set_ylabel("yaw rate r [deg/s]")
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8)
-    ax.set_title(_title(result, ship, "pull-out"), fontsize=9)
-    fig.dimension_labels = []
-    fig.tight_layout()
-    return fig
+    return _finish(fig, ax, _title(result, ship, "pull-out"), "time [s]", "yaw rate r [deg/s]")
 
 
 def initial_turning_plot(result, ship):
@@ -196,14 +195,8 @@ def initial_turning_plot(result, ship):
         ax.plot(tr.t - tr.t[k0], np.degrees(np.abs(tr.psi - tr.psi[k0])),
                 label=f"{run.label}: track {run.metrics.track_length_m / ship.L:.2f} L")
     ax.axhline(result.runs[0].metrics.heading_change_deg if result.runs[0].metrics else 10, color="grey", ls="--")
-    ax.set_xlabel("time from the order [s]")
-    ax.set_ylabel("|heading change| [deg]")
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8)
-    ax.set_title(_title(result, ship, "initial turning"), fontsize=9)
-    fig.dimension_labels = []
-    fig.tight_layout()
-    return fig
+    return _finish(fig, ax, _title(result, ship, "initial turning"), "time from the order [s]",
+                   "|heading change| [deg]")
 
 
 PLOTTERS = {"turning_circle": turning_plot, "zigzag": zigzag_plot, "spiral": spiral_plot,
