@@ -3,12 +3,16 @@
 Runs that share a ship, a manoeuvre, a speed and a step share one engine call, whatever their rudder angles
 and derivative variants (see shipsim.model.variants). One failing ship or diverging run never stops the others;
 the row order is deterministic (ships, manoeuvres, speeds, steps, derivative variants, rudder angles, runs);
-chunks can go to worker processes. The library reports progress through a callback and never prints.
+chunks can go to worker processes on this machine or to a Dask cluster. Each job carries the text of its ship
+and manoeuvre files, read once by the client, so workers on other machines need shipsim but not the files, and
+every executor computes exactly the same rows. The library reports progress through a callback and never prints.
 """
 from __future__ import annotations
 
 import itertools
 import math
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -105,17 +109,31 @@ class Job:
     speed: float | None
     dt: float | None
     combos: list = field(default_factory=list)  # (variant, rudder magnitude or None)
+    ship_text: str | None = None  # file contents read by the client (None: read on the worker, e.g. missing)
+    man_text: str | None = None
 
 
 def plan(m: Matrix, chunk: int = 250) -> list:
     """The jobs of a matrix in deterministic order, each at most ``chunk`` combos."""
-    jobs, order = [], 0
+    jobs, order, texts = [], 0, {}
     for sp, mp, speed, dt in itertools.product(m.ships, m.manoeuvres, m.speed_m_s, m.dt_s):
         combos = list(itertools.product(m.variants, m.rudder_deg))
         for i in range(0, len(combos), chunk):
-            jobs.append(Job(order, str(sp), str(mp), speed, dt, combos[i:i + chunk]))
+            jobs.append(Job(order, str(sp), str(mp), speed, dt, combos[i:i + chunk],
+                            _text(sp, texts), _text(mp, texts)))
             order += 1
     return jobs
+
+
+def _text(path, cache: dict):
+    """A file's content, read once per path; None when it cannot be read (the job then reports why)."""
+    key = str(path)
+    if key not in cache:
+        try:
+            cache[key] = Path(path).read_text(encoding="utf-8")
+        except (OSError, UnicodeDecodeError):
+            cache[key] = None
+    return cache[key]
 
 
 def _apply_rudder(man, mag):
@@ -139,8 +157,8 @@ def run_job(job: Job, keep_timeseries: bool = False) -> list:
 
     base = {"ship": Path(job.ship_path).stem, "manoeuvre": Path(job.man_path).stem}
     try:
-        ship, spec = load_ship(job.ship_path)
-        man = load_manoeuvre(job.man_path)
+        ship, spec = load_ship(job.ship_path, job.ship_text)
+        man = load_manoeuvre(job.man_path, job.man_text)
         if job.speed is not None:
             ship = ship.with_speed(job.speed)
         mans = [_apply_rudder(man, rud) for _, rud in job.combos]
@@ -186,20 +204,56 @@ def run_job(job: Job, keep_timeseries: bool = False) -> list:
     return rows
 
 
-def run_matrix(m: Matrix, workers: int = 1, keep_timeseries: bool = False, on_progress=None, chunk: int = 250):
-    """Every job of the matrix; rows in deterministic order. ``on_progress(done, total)`` after each job."""
+SCHEDULER_TIMEOUT_S = 10.0  # how long to try to reach a Dask scheduler [s]
+
+
+@contextmanager
+def _executor(workers: int, scheduler: str | None):
+    """A concurrent.futures executor: worker processes on this machine, or a dask.distributed cluster (the
+    optional ``dask`` extra) whose client runs here."""
+    if scheduler is None:
+        with ProcessPoolExecutor(max_workers=workers) as pool:
+            yield pool
+        return
+    try:
+        from distributed import Client
+    except ImportError:
+        raise InputError("needs dask.distributed, the optional 'dask' extra: pip install 'shipsim[dask]'",
+                         source="--scheduler", value=scheduler) from None
+    try:
+        client = Client(scheduler, timeout=SCHEDULER_TIMEOUT_S, set_as_default=False)
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise InputError(f"cannot reach the Dask scheduler ({exc}); give its address as tcp://host:port",
+                         source="--scheduler", value=scheduler) from None
+    try:
+        yield client.get_executor(pure=False)
+    finally:
+        client.close()
+
+
+def run_matrix(m: Matrix, workers: int = 1, keep_timeseries: bool = False, on_progress=None, chunk: int = 250,
+               scheduler: str | None = None):
+    """Every job of the matrix; rows in deterministic order. ``on_progress(done, total)`` after each job.
+
+    Parameters
+    ----------
+    workers : int
+        Worker processes on this machine (1 = in this process).
+    scheduler : str, optional
+        Address of a dask.distributed scheduler (``tcp://host:port``); the jobs then run on its workers and
+        ``workers`` is ignored. Raises :class:`InputError` when dask is not installed or the scheduler is
+        unreachable.
+    """
     jobs = plan(m, chunk)
     results = {}
-    if workers <= 1:
+    if scheduler is None and workers <= 1:
         for k, job in enumerate(jobs):
             results[job.order] = run_job(job, keep_timeseries)
             if on_progress:
                 on_progress(k + 1, len(jobs))
     else:
-        from concurrent.futures import ProcessPoolExecutor, as_completed
-
-        with ProcessPoolExecutor(max_workers=workers) as pool:
-            futs = {pool.submit(run_job, job, keep_timeseries): job.order for job in jobs}
+        with _executor(workers, scheduler) as ex:
+            futs = {ex.submit(run_job, job, keep_timeseries): job.order for job in jobs}
             for k, fut in enumerate(as_completed(futs)):
                 results[futs[fut]] = fut.result()
                 if on_progress:

@@ -261,7 +261,10 @@ def imo_check(ships: List[str] = typer.Argument(..., help="Ship files or bundled
 @app.command()
 def batch(matrix: Path = typer.Argument(..., help="Batch matrix file (ships × manoeuvres × overrides)."),
           out: Path = typer.Option(Path("results/batch"), "--out", help="Output folder."),
-          workers: int = typer.Option(1, "--workers", help="Worker processes."),
+          workers: int = typer.Option(1, "--workers", help="Worker processes on this machine."),
+          scheduler: str = typer.Option(None, "--scheduler",
+                                        help="Run on a Dask cluster: its scheduler address, tcp://host:port "
+                                             "(shipsim[dask]; workers need shipsim, not the files)."),
           keep_timeseries: bool = typer.Option(False, "--keep-timeseries", help="Also write each run's time series."),
           plot: bool = typer.Option(False, "--plot", help="Overlay the runs of each ship and manoeuvre (shipsim[plot]).")):
     """Run a matrix; write summary.csv (one row per run, status ok/diverged/error). Exit 0 all ran, 1 some
@@ -273,6 +276,9 @@ def batch(matrix: Path = typer.Argument(..., help="Batch matrix file (ships × m
 
     if workers < 1:
         _fail(InputError("must be >= 1", source="--workers", value=workers))
+    if scheduler is not None and workers != 1:
+        _fail(InputError("give --workers or --scheduler, not both (the cluster sets its own workers)",
+                         source="--workers", value=workers))
     plots = _require_plots("--plot") if plot else None
     try:
         m = bt.parse_matrix(matrix)
@@ -280,8 +286,12 @@ def batch(matrix: Path = typer.Argument(..., help="Batch matrix file (ships × m
         _fail(exc)
     with Progress(console=_console(stderr=True), transient=True) as prog:
         task = prog.add_task("batch", total=None)
-        rows = bt.run_matrix(m, workers=workers, keep_timeseries=keep_timeseries or plot,
-                             on_progress=lambda done, total: prog.update(task, completed=done, total=total))
+        try:
+            rows = bt.run_matrix(m, workers=workers, keep_timeseries=keep_timeseries or plot, scheduler=scheduler,
+                                 on_progress=lambda done, total: prog.update(task, completed=done, total=total))
+        except InputError as exc:
+            prog.stop()
+            _fail(exc)
     df = bt.summary_frame(rows)
     report.atomic_write_text(out / "summary.csv", df.to_csv(index=False, float_format="%.10g"))
     if keep_timeseries:

@@ -67,6 +67,35 @@ def test_workers_give_the_same_summary(tmp_path, capsys):
     assert a == (tmp_path / "par" / "summary.csv").read_text()
 
 
+def test_dask_executor_gives_the_same_summary(tmp_path, capsys):
+    """A dask.distributed LocalCluster on loopback (two worker processes, TCP) computes the same summary.csv as
+    the serial run, byte for byte: the jobs carry their files' text, so the workers read no file."""
+    distributed = pytest.importorskip("distributed")  # the dask extra is installed by `make test` (Makefile)
+    p = _matrix(tmp_path, "ships: [dtmb5512, mariner]\nmanoeuvres: [initial_turning_10]\n"
+                          "overrides:\n  rudder_deg: [10, 20]\n")
+    assert main(["batch", str(p), "--out", str(tmp_path / "serial")]) == 0
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
+                                  dashboard_address=None) as cluster:
+        assert cluster.scheduler_address.startswith("tcp://127.0.0.1:")
+        assert main(["batch", str(p), "--out", str(tmp_path / "dask"), "--scheduler",
+                     cluster.scheduler_address]) == 0
+    a = (tmp_path / "serial" / "summary.csv").read_text()
+    assert len(a.splitlines()) == 1 + 8 and ",error," not in a  # 2 ships × 2 sides × 2 rudder angles
+    assert a == (tmp_path / "dask" / "summary.csv").read_text()
+
+
+def test_scheduler_errors_exit_2(tmp_path, capsys, monkeypatch):
+    pytest.importorskip("distributed")
+    monkeypatch.setattr(batch, "SCHEDULER_TIMEOUT_S", 1.0)
+    p = _matrix(tmp_path, "ships: [dtmb5512]\nmanoeuvres: [initial_turning_10]\n")
+    assert main(["batch", str(p), "--out", str(tmp_path / "o"), "--scheduler", "tcp://127.0.0.1:1"]) == 2
+    err = capsys.readouterr().err
+    assert "--scheduler" in err and "tcp://127.0.0.1:1" in err and not (tmp_path / "o").exists()
+    assert main(["batch", str(p), "--out", str(tmp_path / "o"), "--scheduler", "tcp://127.0.0.1:1",
+                 "--workers", "2"]) == 2
+    assert "not both" in capsys.readouterr().err
+
+
 def test_sensitivity_of_a_linear_figure_against_its_analytic_derivative():
     """Linear ship, 1° turn: steady r' = K'δ with K' = (Nv'Yδ' − Yv'Nδ')/C, C = Yv'Nr' − Nv'Yr'. Analytic
     elasticities ∂ln K'/∂ln D against the batch's central differences (1 % step): within 1 % (the step's

@@ -134,6 +134,7 @@ def parse_environment(sec: Section | None):
     return Environment(current=cur, wind=wind, waves=waves)
 
 
-def load_manoeuvre(path: str | Path):
-    """Read and validate a manoeuvre file."""
-    return parse_manoeuvre(read_yaml(path), source=str(path), name=Path(path).stem)
+def load_manoeuvre(path: str | Path, text: str | None = None):
+    """Read and validate a manoeuvre file; return the manoeuvre. ``text``: the file's content if already read
+    (``path`` then only names it in messages and gives the name)."""
+    return parse_manoeuvre(read_yaml(path, text), source=str(path), name=Path(path).stem)

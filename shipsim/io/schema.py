@@ -15,13 +15,19 @@ import yaml
 from shipsim.errors import InputError
 
 
-def read_yaml(path: str | Path) -> dict:
-    """Read a YAML file whose top level must be a mapping."""
+def read_yaml(path: str | Path, text: str | None = None) -> dict:
+    """Read a YAML file whose top level must be a mapping.
+
+    ``text`` is the file's content when it was read elsewhere (e.g. by a batch client whose workers run on
+    other machines); ``path`` then only names it in messages.
+    """
     p = Path(path)
-    if not p.is_file():
-        raise InputError("file not found", source=str(p))
+    if text is None:
+        if not p.is_file():
+            raise InputError("file not found", source=str(p))
+        text = p.read_text(encoding="utf-8")
     try:
-        data = yaml.safe_load(p.read_text(encoding="utf-8"))
+        data = yaml.safe_load(text)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""

@@ -312,6 +312,7 @@ def parse_ship(data: dict, source: str = "<ship>", name: str | None = None):
     return ship, spec
 
 
-def load_ship(path: str | Path):
-    """Read and validate a ship file; return ``(Ship, HullSpec)``."""
-    return parse_ship(read_yaml(path), source=str(path), name=Path(path).stem)
+def load_ship(path: str | Path, text: str | None = None):
+    """Read and validate a ship file; return ``(Ship, HullSpec)``. ``text``: the file's content if already read
+    (``path`` then only names it in messages and gives the name)."""
+    return parse_ship(read_yaml(path, text), source=str(path), name=Path(path).stem)
