@@ -23,12 +23,14 @@ OK, STOPPED, DIVERGED, TIME_LIMIT = "ok", "stopped", "diverged", "time_limit"
 
 
 def rk4_step(f: Callable, t, X: np.ndarray, h) -> np.ndarray:
-    """One classical RK4 step of dX/dt = f(t, X) from t [s] with step h [s] (a scalar, or (N, 1) per run)."""
+    """One classical RK4 step of dX/dt = f(t, X) from t [s] with step h [s]: a scalar, or (N,) per run (t then
+    a scalar or (N,) too)."""
+    hc = h if np.ndim(h) == 0 else np.asarray(h, float)[:, None]
     k1 = f(t, X)
-    k2 = f(t + 0.5 * h, X + (0.5 * h) * k1)
-    k3 = f(t + 0.5 * h, X + (0.5 * h) * k2)
-    k4 = f(t + h, X + h * k3)
-    return X + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+    k2 = f(t + 0.5 * h, X + (0.5 * hc) * k1)
+    k3 = f(t + 0.5 * h, X + (0.5 * hc) * k2)
+    k4 = f(t + h, X + hc * k3)
+    return X + (hc / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
 
 
 class Controller(Protocol):
@@ -73,8 +75,16 @@ class EngineResult:
     reason: np.ndarray
 
 
+def generic_step(f: Callable) -> Callable:
+    """step(t, X, C, h, rows) -> X after one RK4 step of f with controls C held, h a scalar or (k,) [s]."""
+    def step(t, X, C, h, rows):
+        return rk4_step(lambda tt, XX: f(tt, XX, C, h, rows), t, X, h)
+
+    return step
+
+
 def integrate(f: Callable, X0: np.ndarray, dt: float, n_steps: int, controller: Controller,
-              diverged: Callable | None = None, t0: float = 0.0) -> EngineResult:
+              diverged: Callable | None = None, t0: float = 0.0, step: Callable | None = None) -> EngineResult:
     """Integrate N runs with RK4 at fixed step.
 
     Parameters
@@ -91,10 +101,14 @@ def integrate(f: Callable, X0: np.ndarray, dt: float, n_steps: int, controller: 
     controller : Controller
         Gives the controls and the stop rule.
     diverged : callable, optional
-        diverged(X) -> array of reason strings ('' = fine), for the rows of X.
+        diverged(X) -> array of reason strings ('' = fine) for the rows of X, or None when every row is fine.
     t0 : float
         Initial time [s].
+    step : callable, optional
+        step(t, X, C, h, rows) -> X after one step: a fused RK4 step of the same f, giving the same bits as
+        :func:`generic_step` (e.g. compiled, see shipsim.model.kernel); default generic_step(f).
     """
+    step = generic_step(f) if step is None else step
     X0 = np.asarray(X0, dtype=float)
     if X0.ndim != 2:
         raise ValueError(f"X0 must have shape (N, n_state), got {X0.shape}")
@@ -125,7 +139,7 @@ def integrate(f: Callable, X0: np.ndarray, dt: float, n_steps: int, controller: 
             if k > 0:
                 controls[k] = controls[k - 1]
             controls[k, active] = C
-            Xn = rk4_step(lambda tt, XX: f(tt, XX, C, dt, active), t[k], X, dt)
+            Xn = step(t[k], X, C, dt, active)
             if has_events:
                 te = np.asarray(controller.event_time(t[k], X, t[k + 1], Xn, active), float)
                 hit = np.nonzero(np.isfinite(te))[0]
@@ -134,15 +148,15 @@ def integrate(f: Callable, X0: np.ndarray, dt: float, n_steps: int, controller: 
                     h2 = t[k + 1] - te[hit]
                     C1 = C[hit]
                     rows = active[hit]
-                    Xe = rk4_step(lambda tt, XX: f(tt, XX, C1, h1, rows), t[k], X[hit], h1[:, None])
+                    Xe = step(t[k], X[hit], C1, h1, rows)
                     C2 = np.asarray(controller.on_event(te[hit], Xe, rows), float).reshape(len(hit), m)
-                    Xn[hit] = rk4_step(lambda tt, XX: f(tt, XX, C2, h2, rows), te[hit], Xe, h2[:, None])
+                    Xn[hit] = step(te[hit], Xe, C2, h2, rows)
             states[k + 1] = states[k]
             states[k + 1, active] = Xn
             last[active] = k + 1
             keep = np.ones(len(active), dtype=bool)
-            if diverged is not None:
-                why = diverged(Xn)
+            why = None if diverged is None else diverged(Xn)
+            if why is not None:
                 bad = why != ""
                 if bad.any():
                     status[active[bad]] = DIVERGED

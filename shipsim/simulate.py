@@ -63,10 +63,8 @@ class ManoeuvreResult:
     def diverged(self) -> bool:
         return any(r.status == "diverged" for r in self.runs)
 
-    def to_pandas(self):
-        """Figures of every run, one row each, with ship, manoeuvre, step and status."""
-        import pandas as pd
-
+    def rows(self) -> list:
+        """Figures of every run, one dict each, with ship, manoeuvre, step and status."""
         rows = []
         for run in self.runs:
             row = {"ship": self.ship, "manoeuvre": self.manoeuvre, "run": run.label, "dt_s": self.dt_s,
@@ -78,7 +76,13 @@ class ManoeuvreResult:
                                         else (f"{v:.6g}" if isinstance(v, float) else str(v)) for v in val)
                     row[key] = val
             rows.append(row)
-        return pd.DataFrame(rows)
+        return rows
+
+    def to_pandas(self):
+        """DataFrame of :meth:`rows`."""
+        import pandas as pd
+
+        return pd.DataFrame(self.rows())
 
 
 def initial_states(ship: Ship, n: int) -> np.ndarray:
@@ -175,7 +179,11 @@ def _integrate(ship: Ship, ctrl, n_runs: int, n_steps: int, dt: float, X0=None, 
             out[:, IY] += ce
         return out
 
-    return engine.integrate(f, X0, dt, n_steps, _WithRudderStart(ctrl), diverged=ship.runaway)
+    step = None
+    fused = getattr(ship, "rk4_stepper", None)
+    if extra is None and cur is None and fused is not None and (fused := fused()) is not None:
+        step = lambda t, X, C, h, rows: fused(X, C[:, 0], h, C[:, 1], rows)  # noqa: E731 (same bits as f)
+    return engine.integrate(f, X0, dt, n_steps, _WithRudderStart(ctrl), diverged=ship.runaway, step=step)
 
 
 def integrate_manoeuvre(ship: Ship, manoeuvre, dt: float | None = None, X0: np.ndarray | None = None):

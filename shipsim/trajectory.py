@@ -66,17 +66,21 @@ class Trajectory:
         y = self.u * np.sin(self.psi) + self.v * np.cos(self.psi)
         return y if self.current_e is None else y + self.current_e
 
-    def to_pandas(self):
-        """DataFrame with units in the column names; angles in degrees."""
-        import pandas as pd
-
-        return pd.DataFrame({
+    def columns(self) -> dict:
+        """The time series as named columns, units in the names; angles in degrees."""
+        return {
             "t_s": self.t, "x_m": self.x, "y_m": self.y, "psi_deg": np.degrees(self.psi),
             "u_m_s": self.u, "v_m_s": self.v, "r_deg_s": np.degrees(self.r),
             "delta_deg": np.degrees(self.delta), "delta_cmd_deg": np.degrees(self.delta_cmd),
             "U_m_s": self.U, "drift_deg": np.degrees(self.drift),
             "xdot_m_s": self.xdot, "ydot_m_s": self.ydot,
-        })
+        }
+
+    def to_pandas(self):
+        """DataFrame of :meth:`columns`."""
+        import pandas as pd
+
+        return pd.DataFrame(self.columns())
 
 
 def deg(x: float) -> float:

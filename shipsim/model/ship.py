@@ -94,9 +94,15 @@ class ShipBase:
         return np.clip((target - delta) / g.time_constant, -g.max_rate, g.max_rate)
 
     def runaway(self, X: np.ndarray):
-        """Reason string per run where the state left the model's range, else '' (array of str)."""
+        """Reason string per run where the state left the model's range, else '' (array of str); None when
+        every run is within range (the common case, tested with a handful of array operations)."""
         u, v, r = X[:, IU], X[:, IV], X[:, IR]
-        U = np.sqrt(u * u + v * v)
+        U2 = u * u + v * v
+        lim = self.U0 * self.U0
+        if (U2.max(initial=0.0) <= 9.0 * lim and u.min(initial=np.inf) >= 0.05 * self.U0
+                and np.abs(r).max(initial=0.0) * self.L / self.U0 <= 5.0 and np.isfinite(X).all()):
+            return None
+        U = np.sqrt(U2)
         reason = np.full(X.shape[0], "", dtype=object)
         bad = ~np.all(np.isfinite(X), axis=1)
         reason[bad] = "non-finite state"
@@ -217,7 +223,41 @@ class Ship(ShipBase):
         """dX/dt for states X (N, 7) under rudder commands δ_c (N,) [rad]; dt is the step [s];
         delta_start the rudder angle at the start of the step [rad] (see :class:`SteeringGear`); rows the run
         indices of X's rows (used by ships whose parameters differ per run, see shipsim.model.variants);
-        extra external forces (X [N], Y [N], N [N·m]) such as wind and waves."""
+        extra external forces (X [N], Y [N], N [N·m]) such as wind and waves.
+
+        Evaluated by the compiled kernel (shipsim.model.kernel) when every component has a compiled form,
+        else by :meth:`derivatives_reference`, the numpy implementation of the same equations."""
+        params = self._kernel()
+        if params is not None:
+            from shipsim.model.kernel import derivatives
+
+            return derivatives(params, X, delta_cmd, dt, delta_start, rows, extra)
+        return self.derivatives_reference(X, delta_cmd, dt, delta_start, rows, extra)
+
+    def _kernel(self):
+        """The ship packed for the compiled kernel (None: numpy path), packed on first use."""
+        params = self.__dict__.get("_kernel_params", False)
+        if params is False:
+            from shipsim.model import kernel
+
+            params = kernel.pack(self) if kernel.available() else None
+            object.__setattr__(self, "_kernel_params", params)
+        return params
+
+    def rk4_stepper(self):
+        """A fused RK4 step ``step(X, delta_cmd, h, delta_start, rows) -> X_next`` of :meth:`derivatives` in one
+        compiled call (same bits as the engine's generic RK4 on it), or None on the numpy path."""
+        params = self._kernel()
+        if params is None:
+            return None
+        from shipsim.model.kernel import rk4_step
+
+        return lambda X, delta_cmd, h, delta_start=None, rows=None: rk4_step(params, X, delta_cmd, h, delta_start,
+                                                                              rows)
+
+    def derivatives_reference(self, X: np.ndarray, delta_cmd: np.ndarray, dt: float, delta_start=None,
+                              rows=None, extra=None) -> np.ndarray:
+        """:meth:`derivatives` by the components' numpy code (the reference the compiled kernel is tested on)."""
         Fx, Fy, Fn = self.body_forces(X, rows)
         if extra is not None:
             Fx, Fy, Fn = Fx + extra[0], Fy + extra[1], Fn + extra[2]

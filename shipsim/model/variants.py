@@ -88,4 +88,5 @@ def varied_ship(ship, spec, variants: list, runs_per_variant: int):
     Minv = np.stack(Minv, axis=2)[:, :, run_variant]
     out = dataclasses.replace(ship, components=(vh,) + tuple(ship.components[1:]))
     object.__setattr__(out, "_Minv", Minv)
+    out.__dict__.pop("_kernel_params", None)  # packed (if at all) from the per-run mass matrices
     return out

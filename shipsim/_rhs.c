@@ -1,0 +1,272 @@
+/* Compiled right-hand side of the 3-DOF equations: the same formulas as the components' numpy code
+ * (shipsim/model/hull.py, rudder.py, crossflow.py, mass.py, ship.py), evaluated run by run in one call.
+ *
+ * Called only through shipsim/model/kernel.py, which packs a ship into the flat float64/int64 arrays
+ * below and checks the result against the numpy path in tests/test_kernel.py. Every run is computed by the
+ * same scalar code whatever the batch, so a batch gives the same bits as its runs one by one. No fast-math:
+ * build with -ffp-contract=off so no multiply-add is fused differently on different machines.
+ *
+ * Units: SI inside (m, s, rad, N, N·m); state row = x, y, psi, u, v, r, delta.
+ */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#include <math.h>
+#include <stdint.h>
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+static double clip(double x, double lo, double hi) {
+    /* numpy.clip semantics: NaN passes through */
+    if (x != x) return x;
+    return x < lo ? lo : (x > hi ? hi : x);
+}
+
+static double sign(double x) {
+    /* numpy.sign semantics */
+    if (x > 0) return 1.0;
+    if (x < 0) return -1.0;
+    return x; /* 0 or NaN */
+}
+
+static int getbuf(PyObject *o, Py_buffer *b, int writable, Py_ssize_t itemsize, const char *name) {
+    if (PyObject_GetBuffer(o, b, PyBUF_C_CONTIGUOUS | (writable ? PyBUF_WRITABLE : 0)) < 0) return -1;
+    if (b->itemsize != itemsize || b->len % itemsize != 0) {
+        PyErr_Format(PyExc_TypeError, "_rhs: %s must be a contiguous %s array", name,
+                     itemsize == 8 ? "float64/int64" : "?");
+        PyBuffer_Release(b);
+        b->obj = NULL;
+        return -1;
+    }
+    return 0;
+}
+
+typedef struct {
+    int hull_on;
+    const double *hp;
+    const int64_t *parent, *var;
+    const double *C, *cst, *rud, *cf, *rb, *Minv, *gear;
+    Py_ssize_t M, V, nR, nCF, W;
+} Ship;
+
+/* dX/dt of one run: state x[7], command dcmd [rad], step h [s], rudder angle at the step's start [rad],
+ * coefficient column c and mass-matrix column w of the run, external forces ex[3] (or NULL). */
+static void rhs_row(const Ship *S, const double *x, double dcmd, double h, double dstart, Py_ssize_t c,
+                    Py_ssize_t w, const double *ex, double *o, double *monos) {
+    const double psi = x[2], u = x[3], v = x[4], r = x[5], d = x[6];
+    const double U = sqrt(u * u + v * v);
+    double Fx = 0.0, Fy = 0.0, Fn = 0.0;
+    const Py_ssize_t M = S->M, V = S->V, W = S->W;
+    if (S->hull_on) {
+        const double U0h = S->hp[0], Lh = S->hp[1], sgn = S->hp[2], hra = S->hp[3];
+        const double vars[4] = {(u - U0h) / U, v / U, r * (Lh / U), sgn * d};
+        for (Py_ssize_t j = 0; j < M; j++) {
+            const double xv = vars[S->var[j]];
+            monos[j] = S->parent[j] < 0 ? xv : monos[S->parent[j]] * xv;
+        }
+        double a0 = 0.0, a1 = 0.0, a2 = 0.0;
+        for (Py_ssize_t j = 0; j < M; j++) {
+            a0 += S->C[(0 * M + j) * V + c] * monos[j];
+            a1 += S->C[(1 * M + j) * V + c] * monos[j];
+            a2 += S->C[(2 * M + j) * V + c] * monos[j];
+        }
+        a0 += S->cst[0 * V + c];
+        a1 += S->cst[1 * V + c];
+        a2 += S->cst[2 * V + c];
+        const double q = hra * U * U;
+        Fx += a0 * q;
+        Fy += a1 * q;
+        Fn += a2 * q * Lh;
+    }
+    for (Py_ssize_t k = 0; k < S->nR; k++) {
+        const double *p = S->rud + 12 * k;
+        const double area = p[0], slope = p[1], stall = p[2], xR = p[3], yR = p[4], gam = p[5], tR = p[6];
+        const double aH = p[7], xH = p[8], inflow = p[9], LR = p[10], rho = p[11];
+        const double beta = atan2(-v, u);
+        const double beta_R = beta - (xR / LR) * (r * LR / U);
+        const double vR = gam * beta_R * U;
+        const double uR = inflow * u;
+        const double alpha = d - atan2(vR, uR);
+        const double shape = fabs(alpha) < stall ? sin(0.5 * M_PI * alpha / stall) : sign(alpha);
+        const double F = 0.5 * rho * area * (uR * uR + vR * vR) * (slope * 2.0 * stall / M_PI) * shape;
+        const double s = sin(d), cd = cos(d);
+        const double XR = -(1.0 - tR) * F * s;
+        Fx += XR;
+        Fy += -(1.0 + aH) * F * cd;
+        Fn += -(xR + aH * xH) * F * cd - yR * XR;
+    }
+    for (Py_ssize_t k = 0; k < S->nCF; k++) {
+        const double *p = S->cf + 5 * k;
+        const double a = p[0], bb = p[1], g = p[2], half_rho = p[3], yaw_only = p[4];
+        const double x0 = r != 0.0 ? -v / r : bb;
+        const double c0 = clip(x0, a, bb);
+        const double vv = v * v, vr = v * r, rr = r * r;
+        double IY = 0.0, IN = 0.0;
+        for (int side = 0; side < 2; side++) {
+            const double lo = side == 0 ? a : c0, hi = side == 0 ? c0 : bb;
+            const double sg = sign(v + 0.5 * (lo + hi) * r);
+            const double d1 = hi - lo, d2 = hi * hi - lo * lo;
+            const double d3 = hi * hi * hi - lo * lo * lo, d4 = hi * hi * hi * hi - lo * lo * lo * lo;
+            IY += sg * (vv * d1 + vr * d2 + rr * d3 / 3.0);
+            IN += sg * (vv * d2 / 2.0 + vr * d3 * (2.0 / 3.0) + rr * d4 / 4.0);
+        }
+        if (yaw_only != 0.0) {
+            const double sv = sign(v) * vv;
+            IY -= sv * (bb - a);
+            IN -= sv * (bb * bb - a * a) / 2.0;
+        }
+        Fy += -half_rho * (g * IY);
+        Fn += -half_rho * (g * IN);
+    }
+    if (S->rb[0] != 0.0) {
+        const double m = S->rb[1], xG = S->rb[2];
+        Fx += m * (v * r + xG * r * r);
+        Fy += -m * u * r;
+        Fn += -m * xG * u * r;
+    }
+    if (ex) {
+        Fx += ex[0];
+        Fy += ex[1];
+        Fn += ex[2];
+    }
+    const double cps = cos(psi), sps = sin(psi);
+    const double *Mi = S->Minv;
+    o[0] = u * cps - v * sps;
+    o[1] = u * sps + v * cps;
+    o[2] = r;
+    for (int i = 0; i < 3; i++)
+        o[3 + i] = Mi[(i * 3 + 0) * W + w] * Fx + Mi[(i * 3 + 1) * W + w] * Fy + Mi[(i * 3 + 2) * W + w] * Fn;
+    const double max_angle = S->gear[0], max_rate = S->gear[1], tc = S->gear[2];
+    const double target = clip(dcmd, -max_angle, max_angle);
+    const double rate = tc > 0.0 ? (target - d) / tc : (target - dstart) / h;
+    o[6] = clip(rate, -max_rate, max_rate);
+}
+
+#define NBUF 17
+static const char *names[NBUF] = {"X", "dcmd", "h", "dstart", "rows", "extra", "out", "hp", "parent", "var",
+                                  "C", "const", "rud", "cf", "rb", "Minv", "gear"};
+
+/* Parse the arguments shared by rhs() and rk4(); on success the buffers are held in b (release them). */
+static int parse(PyObject *args, Py_buffer *b, PyObject **objs, Ship *S, Py_ssize_t *n, Py_ssize_t *ne,
+                 Py_ssize_t *nrows) {
+    int k;
+    for (k = 0; k < NBUF; k++) b[k].obj = NULL;
+    if (!PyArg_ParseTuple(args, "OOOOOOOpOOOOOOOOOO", &objs[0], &objs[1], &objs[2], &objs[3], &objs[4], &objs[5],
+                          &objs[6], &S->hull_on, &objs[7], &objs[8], &objs[9], &objs[10], &objs[11], &objs[12],
+                          &objs[13], &objs[14], &objs[15], &objs[16]))
+        return -1;
+    for (k = 0; k < NBUF; k++)
+        if (getbuf(objs[k], &b[k], k == 6, 8, names[k]) < 0) return -1;
+    S->hp = b[7].buf;
+    S->parent = b[8].buf;
+    S->var = b[9].buf;
+    S->C = b[10].buf;
+    S->cst = b[11].buf;
+    S->rud = b[12].buf;
+    S->cf = b[13].buf;
+    S->rb = b[14].buf;
+    S->Minv = b[15].buf;
+    S->gear = b[16].buf;
+    *n = b[1].len / 8;
+    S->M = b[8].len / 8;
+    S->V = b[11].len / 8 / 3;
+    S->nR = b[12].len / 8 / 12;
+    S->nCF = b[13].len / 8 / 5;
+    S->W = b[15].len / 8 / 9;
+    *ne = b[5].len / 8 / 3;
+    *nrows = b[4].len / 8;
+    const Py_ssize_t N = *n, M = S->M, V = S->V, W = S->W;
+    if (b[0].len != N * 7 * 8 || b[6].len != N * 7 * 8 || b[2].len != N * 8 || b[3].len != N * 8 ||
+        b[9].len != M * 8 || b[10].len != 3 * M * V * 8 || V < 1 || W < 1 || b[7].len != 4 * 8 ||
+        b[14].len != 3 * 8 || b[16].len != 3 * 8 || (*ne != 0 && *ne != N) ||
+        (*nrows != N && !(*nrows == 0 && V == 1 && W == 1))) {
+        PyErr_SetString(PyExc_ValueError, "_rhs: inconsistent array sizes");
+        return -1;
+    }
+    return 0;
+}
+
+static void release(Py_buffer *b) {
+    for (int k = 0; k < NBUF; k++)
+        if (b[k].obj) PyBuffer_Release(&b[k]);
+}
+
+static PyObject *run(PyObject *args, int fused) {
+    PyObject *objs[NBUF];
+    Py_buffer b[NBUF];
+    Ship S;
+    Py_ssize_t n, ne, nrows;
+    PyObject *result = NULL;
+    double monos_stack[64];
+    double *monos = monos_stack;
+    if (parse(args, b, objs, &S, &n, &ne, &nrows) < 0) goto done;
+    if (fused && ne) {
+        PyErr_SetString(PyExc_ValueError, "_rhs.rk4: external forces depend on time; use rhs()");
+        goto done;
+    }
+    if (S.M > 64 && !(monos = PyMem_Malloc(sizeof(double) * (size_t)S.M))) {
+        monos = monos_stack;
+        PyErr_NoMemory();
+        goto done;
+    }
+    const double *X = b[0].buf, *dcmd = b[1].buf, *h = b[2].buf, *dstart = b[3].buf, *extra = b[5].buf;
+    const int64_t *rows = b[4].buf;
+    double *out = b[6].buf;
+    for (Py_ssize_t i = 0; i < n; i++) {
+        const Py_ssize_t c = S.V == 1 ? 0 : (Py_ssize_t)rows[i], w = S.W == 1 ? 0 : (Py_ssize_t)rows[i];
+        const double *x = X + 7 * i;
+        double *o = out + 7 * i;
+        if (!fused) {
+            double ex[3];
+            if (ne) {
+                ex[0] = extra[i];
+                ex[1] = extra[ne + i];
+                ex[2] = extra[2 * ne + i];
+            }
+            rhs_row(&S, x, dcmd[i], h[i], dstart[i], c, w, ne ? ex : NULL, o, monos);
+            continue;
+        }
+        /* classical RK4, in the operation order of shipsim.engine.rk4_step (same bits) */
+        double k1[7], k2[7], k3[7], k4[7], xs[7];
+        const double hh = h[i], half = 0.5 * hh, sixth = hh / 6.0;
+        int j;
+        rhs_row(&S, x, dcmd[i], hh, dstart[i], c, w, NULL, k1, monos);
+        for (j = 0; j < 7; j++) xs[j] = x[j] + half * k1[j];
+        rhs_row(&S, xs, dcmd[i], hh, dstart[i], c, w, NULL, k2, monos);
+        for (j = 0; j < 7; j++) xs[j] = x[j] + half * k2[j];
+        rhs_row(&S, xs, dcmd[i], hh, dstart[i], c, w, NULL, k3, monos);
+        for (j = 0; j < 7; j++) xs[j] = x[j] + hh * k3[j];
+        rhs_row(&S, xs, dcmd[i], hh, dstart[i], c, w, NULL, k4, monos);
+        for (j = 0; j < 7; j++) o[j] = x[j] + sixth * (((k1[j] + 2.0 * k2[j]) + 2.0 * k3[j]) + k4[j]);
+    }
+    Py_INCREF(objs[6]);
+    result = objs[6];
+done:
+    if (monos != monos_stack) PyMem_Free(monos);
+    release(b);
+    return result;
+}
+
+static PyObject *rhs(PyObject *self, PyObject *args) {
+    (void)self;
+    return run(args, 0);
+}
+
+static PyObject *rk4(PyObject *self, PyObject *args) {
+    (void)self;
+    return run(args, 1);
+}
+
+static PyMethodDef methods[] = {
+    {"rhs", rhs, METH_VARARGS,
+     "rhs(X, dcmd, h, dstart, rows, extra, out, hull_on, hp, parent, var, C, const, rud, cf, rb, Minv, gear) -> out"},
+    {"rk4", rk4, METH_VARARGS,
+     "rk4(X, ...same as rhs, extra empty...) -> out: one classical RK4 step of length h per run"},
+    {NULL, NULL, 0, NULL}};
+
+static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_rhs",
+                                    "Compiled 3-DOF right-hand side (see shipsim/model/kernel.py).", -1, methods,
+                                    NULL, NULL, NULL, NULL};
+
+PyMODINIT_FUNC PyInit__rhs(void) { return PyModule_Create(&module); }

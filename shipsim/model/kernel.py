@@ -1,0 +1,142 @@
+"""Compiled right-hand side: the same equations as :meth:`shipsim.model.ship.Ship.derivatives_reference`, in
+one C loop over the runs (the extension ``shipsim._rhs``, source shipsim/_rhs.c).
+
+The numpy implementation in the components is the reference: it is what the docstrings describe and what
+tests read. This module packs a ship's components (polynomial hull or per-run varied hull, MMG rudders,
+uniform cross-flow drag, rigid-body terms, steering gear) into flat arrays and evaluates everything per run
+in one compiled call, which removes the ~150 numpy calls per evaluation that dominate small batches.
+tests/test_kernel.py checks it against the numpy path on random states for every bundled ship (relative
+1e-12). Each run is computed by the same scalar code whatever the batch, so a batch still gives the same bits
+as its runs one by one.
+
+A ship with any other component (or without the built extension, or with ``SHIPSIM_KERNEL=numpy`` set) uses
+the numpy path; :func:`pack` returns None then.
+"""
+from __future__ import annotations
+
+import os
+
+import numpy as np
+
+
+def _impl(name: str = "rhs"):
+    from shipsim import _rhs
+
+    return getattr(_rhs, name)
+
+
+def available() -> bool:
+    """Whether the compiled path can be used: the extension shipsim._rhs was built (``pip install`` compiles
+    it; without a C compiler the install goes on without it) and SHIPSIM_KERNEL=numpy is not set."""
+    if os.environ.get("SHIPSIM_KERNEL", "").lower() == "numpy":
+        return False
+    try:
+        from shipsim import _rhs  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def pack(ship):
+    """The flat parameter arrays of a :class:`~shipsim.model.ship.Ship`, or None when a component has no
+    compiled form (the ship then uses the numpy path)."""
+    from shipsim.model.crossflow import CrossFlowDrag
+    from shipsim.model.hull import PolynomialHull
+    from shipsim.model.rudder import Rudder
+    from shipsim.model.variants import VariedHull
+
+    hull = None
+    rudders, flows = [], []
+    for comp in ship.components:
+        if isinstance(comp, (PolynomialHull, VariedHull)) and hull is None:
+            hull = comp
+        elif isinstance(comp, Rudder):
+            rudders.append([comp.area, comp.lift_slope, comp.stall_angle, comp.x_R, comp.y_R, comp.gamma_R,
+                            comp.t_R, comp.a_H, comp.x_H, comp.inflow_ratio, comp.L, comp.rho])
+        elif isinstance(comp, CrossFlowDrag) and comp._g_uniform is not None:
+            flows.append([float(comp._xs[0]), float(comp._xs[-1]), comp._g_uniform, 0.5 * comp.rho,
+                          1.0 if comp.mode == "yaw_only" else 0.0])
+        else:
+            return None
+    if hull is None:
+        hp = np.zeros(4)
+        parent = np.zeros(0, np.int64)
+        var = np.zeros(0, np.int64)
+        C = np.zeros((3, 0, 1))
+        const = np.zeros((3, 1))
+    else:
+        base = hull.base if isinstance(hull, VariedHull) else hull
+        hp = np.array([base.U0, base.L, base._sign, base.half_rho_area])
+        parent = np.array([p for p, _ in base._plan], np.int64)
+        var = np.array([k for _, k in base._plan], np.int64)
+        if isinstance(hull, VariedHull):
+            C = np.ascontiguousarray(hull._Cr)
+            const = np.ascontiguousarray(hull._constr)
+        else:
+            C = np.ascontiguousarray(base._C[:, :, None])
+            const = np.ascontiguousarray(base._const)
+    if len(parent) and not (np.all((var >= 0) & (var < 4)) and np.all(parent < np.arange(len(parent)))):
+        raise ValueError("hull monomial plan out of range")  # the C loop trusts these indices
+    Minv = ship._Minv if ship._Minv.ndim == 3 else ship._Minv[:, :, None]
+    g = ship.gear
+    return dict(hull_on=hull is not None, hp=hp, parent=parent, var=var, C=C, const=const,
+                rud=np.array(rudders, float).reshape(len(rudders), 12),
+                cf=np.array(flows, float).reshape(len(flows), 5),
+                rb=np.array([1.0 if ship.rigid_body == "added_by_engine" else 0.0, ship.m, ship.x_G]),
+                Minv=np.ascontiguousarray(Minv, float),
+                gear=np.array([g.max_angle, g.max_rate, g.time_constant if g.time_constant is not None else 0.0]))
+
+
+_NO_EXTRA = np.zeros((3, 0))
+_NO_ROWS = np.zeros(0, np.int64)
+
+
+def _vector(a, n: int) -> np.ndarray:
+    """a as a contiguous float array of shape (n,) (scalars and (n, 1) columns broadcast)."""
+    a = np.asarray(a, float)
+    if a.shape == (n,):
+        return a if a.flags.c_contiguous else a.copy()
+    if a.ndim == 0:
+        return np.full(n, float(a))
+    return np.ascontiguousarray(np.broadcast_to(a.reshape(-1), (n,)))
+
+
+def _args(params: dict, X, delta_cmd, dt, delta_start, rows):
+    X = np.ascontiguousarray(X, float)
+    n = X.shape[0]
+    dcmd = _vector(delta_cmd, n)
+    h = _vector(dt, n)
+    ds = X[:, 6].copy() if delta_start is None else _vector(delta_start, n)
+    if rows is None:
+        r = np.arange(n, dtype=np.int64) if (params["C"].shape[2] > 1 or params["Minv"].shape[2] > 1) \
+            else _NO_ROWS
+    else:
+        r = np.ascontiguousarray(rows, np.int64)
+    return X, dcmd, h, ds, r
+
+
+def _tail(p: dict):
+    return (bool(p["hull_on"]), p["hp"], p["parent"], p["var"], p["C"], p["const"], p["rud"], p["cf"], p["rb"],
+            p["Minv"], p["gear"])
+
+
+def derivatives(params: dict, X, delta_cmd, dt, delta_start=None, rows=None, extra=None) -> np.ndarray:
+    """dX/dt for states X (N, 7) [SI], with the arguments of :meth:`Ship.derivatives`: rudder commands δ_c (N,)
+    [rad], step dt [s] (scalar or (N,)), rudder angle at the start of the step (N,) [rad], run indices (N,),
+    external forces (X [N], Y [N], N [N·m])."""
+    X, dcmd, h, ds, r = _args(params, X, delta_cmd, dt, delta_start, rows)
+    if extra is None:
+        ex = _NO_EXTRA
+    else:
+        ex = np.empty((3, X.shape[0]))
+        for k in range(3):
+            ex[k] = extra[k]
+    return _impl()(X, dcmd, h, ds, r, ex, np.empty_like(X), *_tail(params))
+
+
+def rk4_step(params: dict, X, delta_cmd, dt, delta_start=None, rows=None) -> np.ndarray:
+    """One classical RK4 step of length dt [s] (scalar or (N,)) from states X (N, 7), with the command δ_c [rad]
+    and start angle held over the step: the same operations, in the same order, as
+    ``shipsim.engine.rk4_step`` on :func:`derivatives` (so the same bits), in one call."""
+    X, dcmd, h, ds, r = _args(params, X, delta_cmd, dt, delta_start, rows)
+    return _impl("rk4")(X, dcmd, h, ds, r, _NO_EXTRA, np.empty_like(X), *_tail(params))
