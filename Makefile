@@ -6,7 +6,7 @@ STAMP  := $(VENV)/.installed
 
 .PHONY: run test install bench calibrate clean
 
-$(STAMP): pyproject.toml
+$(STAMP): pyproject.toml shipsim/_rhs.c
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check -e '.[dev,plot,dask]'
 	touch $(STAMP)

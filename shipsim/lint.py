@@ -70,6 +70,33 @@ def linear_stability_index(spec, ship: Ship) -> dict:
     return {"C": C, "l_v": lv, "l_r": lr, "m_nd": m, "x_G_nd": xg, "Yr_minus_m": Yr_m, "Nr_minus_mxg": Nr_mx}
 
 
+CAPACITY_ALLOWANCE = 2.0  # slipstream (u_R/u)² and hull interaction (1 + a_H) beyond the open-water force
+
+
+def rudder_force_capacity(ship: Ship, spec) -> dict | None:
+    """Linear rudder sway force Yδ' [-] (on the set's basis) that the ship's rudder area can give in open water:
+    (1 + a_H)·f_α·(u_R/u)²·A_R/(L·A) from its rudder component(s), or f_α·A_R/(L·A) with Fujii's slope
+    f_α = 6.13Λ/(Λ + 2.25) from ``rudder_geometry`` (area [m²], aspect ratio Λ [-]); None when neither is given.
+    """
+    A = basis_area(spec.basis, ship.L, ship.T if math.isfinite(ship.T) else ship.L)  # L·A [m²]
+    rudders = [c for c in ship.components if isinstance(c, Rudder)]
+    if rudders:
+        yd = sum((1.0 + c.a_H) * c.lift_slope * c.inflow_ratio ** 2 * c.area for c in rudders) / A
+        area = sum(c.area for c in rudders)
+        slope = rudders[0].lift_slope
+        src = "the rudder component"
+    elif spec.rudder_geometry:
+        area = spec.rudder_geometry["area_m2"]
+        lam = spec.rudder_geometry["aspect_ratio"]
+        slope = 6.13 * lam / (lam + 2.25)
+        yd = slope * area / A
+        src = f"rudder_geometry, Λ = {lam:g}"
+    else:
+        return None
+    T = ship.T if math.isfinite(ship.T) else float("nan")
+    return {"Yd": yd, "f_alpha": slope, "area_LT": area / (ship.L * T), "from": src}
+
+
 def lint(ship: Ship, spec) -> list[Finding]:
     """All findings for a ship and its hull spec, errors first."""
     out: list[Finding] = []
@@ -115,6 +142,16 @@ def lint(ship: Ship, spec) -> list[Finding]:
                            f"hull.rudder_sign is '{spec.rudder_sign}' but Nδ' = {Nd:+.4g} turns the ship the "
                            "other way"))
     has_rudder = any(isinstance(c, Rudder) for c in ship.components)
+    cap = rudder_force_capacity(ship, spec)
+    if Yd and cap:
+        ratio = abs(Yd) / cap["Yd"]
+        if ratio > CAPACITY_ALLOWANCE:
+            out.append(Finding(WARNING, "Yd", Yd, "rudder force capacity",
+                               f"|Yδ'| = {abs(Yd):.4g} is {ratio:.1f}× the {cap['Yd']:.4g} that a rudder area "
+                               f"A_R/(L·T) = {cap['area_LT']:.4g} with normal-force slope f_α = {cap['f_alpha']:.3f}"
+                               f"/rad ({cap['from']}) can give in open water; propeller slipstream and the hull's "
+                               f"share a_H rarely add more than {CAPACITY_ALLOWANCE:g}× (seed 003 eqs. 23–27; "
+                               "Fujii's slope 6.13Λ/(Λ + 2.25))"))
     dterms = [n for n, (p, _) in terms.items() if isinstance(p, Monomial) and p.exponents[3] > 0]
     if has_rudder and dterms:
         out.append(Finding(WARNING, ", ".join(dterms), None, "rudder counted once",

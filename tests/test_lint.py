@@ -34,6 +34,22 @@ def test_printed_thesis_set_problems(printed):
     assert abs(levers["Nud/Yud"]) == pytest.approx(1.3, abs=0.01)
     assert abs(levers["Nuddd/Yuddd"]) == pytest.approx(2.8, abs=0.01)
     assert abs(levers["Nvdd/Yvdd"]) == pytest.approx(2.07, abs=0.01)
+    # Yδ' ≈ 0.30 is ~4× what the two rudders can give: f_α = 2.197 /rad (Fujii, Λ = 1.257, as the data sheet's
+    # [F]) × A_R/(L T) = 0.035269 → 0.0775 on the LT basis; 0.2975 / 0.0775 = 3.84
+    cap = next(f for f in printed if f.rule == "rudder force capacity")
+    assert cap.level == "warning" and cap.term == "Yd" and "3.8×" in cap.reason and "2.197" in cap.reason
+
+
+def test_rudder_force_capacity_from_the_component():
+    """The DTMB 5512 rudder component: (1 + a_H)·f_α·(u_R/u)²·A_R/(L T) = 2.197 × 0.035269 = 0.0775, the same
+    figure as from the printed fixture's rudder_geometry (the data sheet's area and slope)."""
+    from shipsim import lint as lint_mod
+
+    ship, spec = load_ship(SHIPS / "dtmb5512.yaml")
+    cap = lint_mod.rudder_force_capacity(ship, spec)
+    assert cap["Yd"] == pytest.approx(2.197 * 0.035269, rel=2e-3) and cap["area_LT"] == pytest.approx(0.035269, rel=1e-3)
+    ship2, spec2 = load_ship(DATA / "dtmb5512_thesis_printed.yaml")
+    assert lint_mod.rudder_force_capacity(ship2, spec2)["Yd"] == pytest.approx(cap["Yd"], rel=2e-3)
 
 
 @pytest.mark.parametrize("name", ["mariner", "dtmb5512", "dtmb5512_efd"])

@@ -35,6 +35,7 @@ case("ship_rudder_unknown_key", "components[0].gama_R", "unknown key", lambda d:
 case("ship_crossflow_mode", "components[1].mode", "must be one of", lambda d: d["components"][1].__setitem__("mode", "half"))
 case("ship_crossflow_stations", "components[1].stations_L", "strictly increasing", lambda d: d["components"][1].__setitem__("stations_L", [0.5, -0.5]))
 case("ship_crossflow_table_length", "components[1].cd", "one value per station", lambda d: d["components"][1].__setitem__("cd", [0.6, 0.6, 0.6]))
+case("ship_rudder_geometry_area", "rudder_geometry.area_m2", "must be > 0", lambda d: d.__setitem__("rudder_geometry", {"area_m2": 0.0, "aspect_ratio": 1.257}))
 case("ship_mass_matrix", "hull.derivatives", "positive definite", lambda d: d["hull"]["derivatives"].__setitem__("Yvdot", 0.5))
 for name, key, expect, d in cases:
     text = f"# BROKEN ON PURPOSE (tests/test_io.py): {name}\n# key: {key}\n# expect: {expect}\n" + yaml.safe_dump(d, sort_keys=False, allow_unicode=True)

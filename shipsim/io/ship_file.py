@@ -1,6 +1,8 @@
 """Ship files (YAML) → :class:`shipsim.model.ship.Ship`. The file format is documented in README.md."""
 from __future__ import annotations
 
+import dataclasses
+
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -27,6 +29,7 @@ class HullSpec:
     derivatives: dict
     asymmetric_terms: tuple
     provenance: dict
+    rudder_geometry: dict | None = None  # {'area_m2', 'aspect_ratio'} when the rudder is in the derivatives
 
 
 def _provenance(sec: Section) -> dict:
@@ -293,6 +296,12 @@ def parse_ship(data: dict, source: str = "<ship>", name: str | None = None):
 
     windage = _windage(top.section("windage", required=False))
     hull, spec = parse_hull(top.section("hull"), L, T, rho, U0)
+    rg = top.section("rudder_geometry", required=False)
+    if rg is not None:  # for `shipsim check` only: what a rudder of this size can give (the physics ignores it)
+        spec = dataclasses.replace(spec, rudder_geometry={"area_m2": rg.number("area_m2", gt=0, unit="m²"),
+                                                          "aspect_ratio": rg.number("aspect_ratio", gt=0)})
+        _check_provenance_keys(rg, _provenance(rg), ("area_m2", "aspect_ratio"))
+        rg.finish()
     components = [hull]
     for csec in top.sections("components", required=False):
         ctype = csec.choice("type", COMPONENT_TYPES)

@@ -16,6 +16,10 @@ mass:
   x_G_m: -0.0157
   k_zz_m: 0.762
   inertia_about: cg
+rudder_geometry:            # for the lint only: the twin spade rudders whose force the printed Yd' claims
+  area_m2: 0.014190         # 2 x 15.4 m^2 full scale [S] / 46.588^2 (A_R/(L T) = 0.035269, shared/data/dtmb5512.md)
+  aspect_ratio: 1.257       # span 4.4 m [S]
+
 steering_gear:
   max_angle_deg: 35.0
   max_rate_deg_s: 61.4

@@ -17,6 +17,15 @@ mass:
   x_G_m: -0.0157
   k_zz_m: 0.762
   inertia_about: cg
+windage:
+  A_F_m2: 0.0115
+  A_L_m2: 0.073
+  coefficients: generic
+  provenance:
+    A_F_m2: 'estimated (no windage data in the sources): frontal area about 0.09 B
+      L'
+    A_L_m2: 'estimated (no windage data in the sources): lateral area about 0.024
+      L^2'
 steering_gear:
   max_angle_deg: 35.0
   max_rate_deg_s: 61.4
