@@ -138,6 +138,39 @@ def ivp_figures(ship, angle, method, rtol, atol):
     return figures_from_states(t, sol.sol(t).T, ship)
 
 
+def exact_rudder_reference(ship, angle_deg):
+    """DOP853 (rtol 1e-12) with the steering gear's own law split where it changes form, so that no step
+    straddles a kink: the rudder moves at the maximum rate until it is within rate·T_δ of the command (ideal
+    gear: until it reaches it), then follows δ̇ = (δ_c − δ)/T_δ (ideal gear: is held). Returns (switch time [s],
+    dense solution of the second piece)."""
+    target = math.radians(angle_deg)
+    rate, tc = ship.gear.max_rate, ship.gear.time_constant
+    t_s = max(target - rate * (tc or 0.0), 0.0) / rate
+    cmd = np.array([target])
+
+    def f(first):
+        def g(t, s):
+            out = ship.derivatives(s[None, :], cmd, 1.0)[0]
+            out[IDELTA] = rate if first else (0.0 if tc is None else (target - s[IDELTA]) / tc)
+            return out
+        return g
+
+    s0 = np.zeros(7)
+    s0[IU] = ship.U0
+    a = solve_ivp(f(True), (0.0, t_s), s0, method="DOP853", rtol=1e-12, atol=1e-12)
+    s1 = a.y[:, -1].copy()
+    s1[IDELTA] = rate * t_s  # exact
+    b = solve_ivp(f(False), (t_s, DURATION + 5.0), s1, method="DOP853", rtol=1e-12, atol=1e-12, dense_output=True)
+    return t_s, b.sol
+
+
+def state_error(ship, angle_deg, dt, ref_sol):
+    """Error of the engine's final state against the reference: position [m] / L and heading [rad]."""
+    _, res, _ = engine_run(ship, [angle_deg], dt)
+    S, R = res.states[-1, 0], ref_sol(res.t[-1])
+    return max(math.hypot(S[IX] - R[IX], S[IY] - R[IY]) / ship.L, abs(S[IPSI] - R[IPSI]))
+
+
 def rel_err(a, ref):
     return max(abs(a[k] / ref[k] - 1.0) for k in FIGURES if math.isfinite(ref[k]))
 
@@ -202,6 +235,21 @@ def main(argv=None) -> int:
               f"{math.log2(errs[2] / errs[4]):.2f} (dt/2 -> dt/4)  (RK4: about 4; the rudder-rate kink lowers it)")
     rk45 = rel_err(ivp_figures(ship, 35.0, "RK45", 1e-6, 1e-9), ref)
     print(f"  solve_ivp RK45 rtol 1e-6: {rk45:.3e}")
+    print("  (below about 3e-7 these figure errors are those of reading the figures off sampled trajectories, "
+          "not of the integration)")
+
+    t_k, ref_sol = exact_rudder_reference(ship, 35.0)
+    n_k = math.ceil(t_k / ship.default_dt())
+    print(f"\nObserved order on the state at t = {DURATION:g} s (steps dividing the {t_k:.3f} s after which the "
+          "steering gear leaves its rate limit, so that kink falls on a step boundary; reference: DOP853 rtol "
+          "1e-12 in two pieces):")
+    prev = None
+    for j in range(4):
+        dt = t_k / n_k / 2 ** j
+        e = state_error(ship, 35.0, dt, ref_sol)
+        order = f"   order {math.log2(prev / e):.2f}" if prev else ""
+        print(f"  dt = {dt:.4f} s : max(|Δposition|/L, |Δψ|) = {e:.3e}{order}")
+        prev = e
     print("\nreference figures (DOP853):", {k: round(v, 4) for k, v in ref.items()})
     return 0
 

@@ -46,7 +46,8 @@ typedef struct {
     int hull_on;
     const double *hp;
     const int64_t *parent, *var;
-    const double *C, *cst, *rud, *cf, *rb, *Minv, *gear;
+    const double *C; /* (V, M, 3): the X, Y, N coefficients of monomial j for variant c at C[(c*M + j)*3] */
+    const double *cst, *rud, *cf, *rb, *Minv, *gear;
     Py_ssize_t M, V, nR, nCF, W;
 } Ship;
 
@@ -61,23 +62,21 @@ static void rhs_row(const Ship *S, const double *x, double dcmd, double h, doubl
     if (S->hull_on) {
         const double U0h = S->hp[0], Lh = S->hp[1], sgn = S->hp[2], hra = S->hp[3];
         const double vars[4] = {(u - U0h) / U, v / U, r * (Lh / U), sgn * d};
-        for (Py_ssize_t j = 0; j < M; j++) {
-            const double xv = vars[S->var[j]];
-            monos[j] = S->parent[j] < 0 ? xv : monos[S->parent[j]] * xv;
-        }
+        const double *Cc = S->C + c * M * 3;
         double a0 = 0.0, a1 = 0.0, a2 = 0.0;
-        for (Py_ssize_t j = 0; j < M; j++) {
-            a0 += S->C[(0 * M + j) * V + c] * monos[j];
-            a1 += S->C[(1 * M + j) * V + c] * monos[j];
-            a2 += S->C[(2 * M + j) * V + c] * monos[j];
+        for (Py_ssize_t j = 0; j < M; j++) { /* each monomial from its parent, then its three terms */
+            const double xv = vars[S->var[j]];
+            const double mj = S->parent[j] < 0 ? xv : monos[S->parent[j]] * xv;
+            monos[j] = mj;
+            a0 += Cc[3 * j] * mj;
+            a1 += Cc[3 * j + 1] * mj;
+            a2 += Cc[3 * j + 2] * mj;
         }
-        a0 += S->cst[0 * V + c];
-        a1 += S->cst[1 * V + c];
-        a2 += S->cst[2 * V + c];
+        const double acc[3] = {a0, a1, a2};
         const double q = hra * U * U;
-        Fx += a0 * q;
-        Fy += a1 * q;
-        Fn += a2 * q * Lh;
+        Fx += (acc[0] + S->cst[0 * V + c]) * q;
+        Fy += (acc[1] + S->cst[1 * V + c]) * q;
+        Fn += (acc[2] + S->cst[2 * V + c]) * q * Lh;
     }
     for (Py_ssize_t k = 0; k < S->nR; k++) {
         const double *p = S->rud + 12 * k;
@@ -184,6 +183,12 @@ static int parse(PyObject *args, Py_buffer *b, PyObject **objs, Ship *S, Py_ssiz
         PyErr_SetString(PyExc_ValueError, "_rhs: inconsistent array sizes");
         return -1;
     }
+    const int64_t *var = S->var, *parent = S->parent;
+    for (Py_ssize_t j = 0; j < M; j++)
+        if (var[j] < 0 || var[j] > 3 || parent[j] >= j) {
+            PyErr_SetString(PyExc_ValueError, "_rhs: monomial plan out of range");
+            return -1;
+        }
     return 0;
 }
 

@@ -75,8 +75,7 @@ def pack(ship):
         else:
             C = np.ascontiguousarray(base._C[:, :, None])
             const = np.ascontiguousarray(base._const)
-    if len(parent) and not (np.all((var >= 0) & (var < 4)) and np.all(parent < np.arange(len(parent)))):
-        raise ValueError("hull monomial plan out of range")  # the C loop trusts these indices
+    C = np.ascontiguousarray(np.transpose(C, (2, 1, 0)))  # (V, M, 3): one run's coefficients side by side
     Minv = ship._Minv if ship._Minv.ndim == 3 else ship._Minv[:, :, None]
     g = ship.gear
     return dict(hull_on=hull is not None, hp=hp, parent=parent, var=var, C=C, const=const,
@@ -108,7 +107,7 @@ def _args(params: dict, X, delta_cmd, dt, delta_start, rows):
     h = _vector(dt, n)
     ds = X[:, 6].copy() if delta_start is None else _vector(delta_start, n)
     if rows is None:
-        r = np.arange(n, dtype=np.int64) if (params["C"].shape[2] > 1 or params["Minv"].shape[2] > 1) \
+        r = np.arange(n, dtype=np.int64) if (params["C"].shape[0] > 1 or params["Minv"].shape[2] > 1) \
             else _NO_ROWS
     else:
         r = np.ascontiguousarray(rows, np.int64)
