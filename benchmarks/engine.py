@@ -2,10 +2,13 @@
 """Engine benchmark: batched RK4 against a loop of scipy solve_ivp on the same force model, in one run.
 
 Mariner 35° turning circles, 700 s after the order (no approach), default step. Prints
-- time per manoeuvre for N = 1, 100, 1000 (rudder angles spread 5°–35° for N > 1) and the solve_ivp loop
-  (RK45, rtol 1e-6) on the same ship.derivatives, and their ratio;
-- the error of the turning figures against a DOP853 rtol 1e-10 reference, for the engine at its default
-  step, at half and quarter step (observed order), and for RK45 rtol 1e-6.
+- time per manoeuvre for N = 1, 100, 1000, 10 000 (rudder angles spread 5°–35° for N > 1) and two solve_ivp
+  loops (RK45, rtol 1e-6) on the same equations: ship.derivatives (the compiled right-hand side the engine
+  uses, the strict comparison) and ship.derivatives_reference (numpy), and the ratios; --workers 2; peak RSS
+  of a summary-only batch; CLI start-up;
+- the error of the turning figures against a DOP853 rtol 1e-10 reference at the default, half and quarter
+  step and for RK45 rtol 1e-6, and the observed order of convergence on the final state against a two-piece
+  DOP853 rtol 1e-12 reference.
 The targets (issue 7) are printed beside the figures; nothing here asserts.
 
 Usage: python benchmarks/engine.py [--quick]
@@ -230,26 +233,28 @@ def main(argv=None) -> int:
         dt = ship.default_dt() * scale
         errs[k] = rel_err(engine_figures(ship, 35.0, dt), ref)
         print(f"  engine dt = {dt:.4f} s : {errs[k]:.3e}" + ("   (target at the default step: <= 1e-5)" if k == 1 else ""))
-    if errs[2] > 0 and errs[4] > 0:
-        print(f"  observed order: {math.log2(errs[1] / errs[2]):.2f} (dt -> dt/2), "
-              f"{math.log2(errs[2] / errs[4]):.2f} (dt/2 -> dt/4)  (RK4: about 4; the rudder-rate kink lowers it)")
     rk45 = rel_err(ivp_figures(ship, 35.0, "RK45", 1e-6, 1e-9), ref)
     print(f"  solve_ivp RK45 rtol 1e-6: {rk45:.3e}")
     print("  (below about 3e-7 these figure errors are those of reading the figures off sampled trajectories, "
           "not of the integration)")
 
     t_k, ref_sol = exact_rudder_reference(ship, 35.0)
-    n_k = math.ceil(t_k / ship.default_dt())
-    print(f"\nObserved order on the state at t = {DURATION:g} s (steps dividing the {t_k:.3f} s after which the "
-          "steering gear leaves its rate limit, so that kink falls on a step boundary; reference: DOP853 rtol "
-          "1e-12 in two pieces):")
+    print(f"\nObserved order on the state at t = {DURATION:g} s, from the default step down (the gear leaves its "
+          f"rate limit at t = {t_k:.3f} s, inside a step: the engine splits that step there; reference: DOP853 "
+          "rtol 1e-12 in two pieces at that instant):")
     prev = None
     for j in range(4):
-        dt = t_k / n_k / 2 ** j
+        dt = ship.default_dt() / 2 ** j
         e = state_error(ship, 35.0, dt, ref_sol)
         order = f"   order {math.log2(prev / e):.2f}" if prev else ""
         print(f"  dt = {dt:.4f} s : max(|Δposition|/L, |Δψ|) = {e:.3e}{order}")
         prev = e
+    with np.errstate(divide="ignore", invalid="ignore"):
+        _, sol = ivp_run(ship, 35.0, "RK45", 1e-6, 1e-9, dense=True)
+    R = ref_sol(DURATION)
+    S = sol.sol(DURATION)
+    e45 = max(math.hypot(S[IX] - R[IX], S[IY] - R[IY]) / ship.L, abs(S[IPSI] - R[IPSI]))
+    print(f"  solve_ivp RK45 rtol 1e-6 : {e45:.3e}  ({sol.t.size - 1} steps)")
     print("\nreference figures (DOP853):", {k: round(v, 4) for k, v in ref.items()})
     return 0
 

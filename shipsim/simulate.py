@@ -93,22 +93,50 @@ def initial_states(ship: Ship, n: int) -> np.ndarray:
 
 
 class _WithRudderStart:
-    """Adds the rudder angle at the start of each step to the manoeuvre's command (for the ideal gear)."""
+    """The manoeuvre's controller as the engine sees it: the command plus the rudder angle at the start of each
+    step (for the ideal gear), and the in-step events — the manoeuvre's own (a zig-zag execute) and, for a
+    steering gear with a time constant, the instant it leaves its rate limit (δ̇ = ±rate until
+    |δ_c − δ| = rate·T_δ, then (δ_c − δ)/T_δ). That instant is a kink in δ(t); splitting the step there keeps
+    RK4 fourth order (benchmarks/engine.py). It is exact: before it the rudder moves at constant rate.
+    """
 
-    def __init__(self, ctrl):
+    def __init__(self, ctrl, gear=None):
         self.ctrl = ctrl
-        if hasattr(ctrl, "event_time"):  # only manoeuvres with in-step events expose it to the engine
-            self.event_time = ctrl.event_time
+        self.gear = gear if gear is not None and gear.time_constant is not None else None
+        self._ctrl_events = hasattr(ctrl, "event_time")
+        if self._ctrl_events or self.gear is not None:  # the engine checks for events only if asked to
+            self.event_time = self._event_time
 
     def controls(self, t, X, idx):
         cmd = np.asarray(self.ctrl.controls(t, X, idx), float).reshape(len(idx))
+        self._cmd, self._idx = cmd, idx
         return np.column_stack([cmd, X[:, IDELTA]])
 
     def stop(self, t, X, idx):
         return self.ctrl.stop(t, X, idx)
 
+    def _gear_switch(self, t0, t1, X0):
+        """Time in (t0, t1) at which the rudder leaves its rate limit under the held command, else NaN [s]."""
+        g = self.gear
+        cmd = self._cmd if len(self._idx) == X0.shape[0] else np.full(X0.shape[0], np.nan)
+        gap = np.abs(np.clip(cmd, -g.max_angle, g.max_angle) - X0[:, IDELTA]) - g.max_rate * g.time_constant
+        ts = t0 + gap / g.max_rate
+        return np.where((gap > 0) & (ts < t1), ts, np.nan)
+
+    def _event_time(self, t0, X0, t1, X1, idx):
+        te = (np.asarray(self.ctrl.event_time(t0, X0, t1, X1, idx), float) if self._ctrl_events
+              else np.full(len(idx), np.nan))
+        self._ctrl_hit = np.isfinite(te)
+        if self.gear is not None:  # a manoeuvre event in the step takes precedence (one split per step)
+            te = np.where(self._ctrl_hit, te, self._gear_switch(t0, t1, X0))
+        return te
+
     def on_event(self, te, Xe, idx):
-        cmd = np.asarray(self.ctrl.on_event(te, Xe, idx), float).reshape(len(idx))
+        pos = np.searchsorted(self._idx, idx)
+        cmd = self._cmd[pos].copy()
+        mine = self._ctrl_hit[pos]
+        if mine.any():
+            cmd[mine] = np.asarray(self.ctrl.on_event(te[mine], Xe[mine], idx[mine]), float).reshape(-1)
         return np.column_stack([cmd, Xe[:, IDELTA]])
 
 
@@ -183,7 +211,8 @@ def _integrate(ship: Ship, ctrl, n_runs: int, n_steps: int, dt: float, X0=None, 
     fused = getattr(ship, "rk4_stepper", None)
     if extra is None and cur is None and fused is not None and (fused := fused()) is not None:
         step = lambda t, X, C, h, rows: fused(X, C[:, 0], h, C[:, 1], rows)  # noqa: E731 (same bits as f)
-    return engine.integrate(f, X0, dt, n_steps, _WithRudderStart(ctrl), diverged=ship.runaway, step=step)
+    return engine.integrate(f, X0, dt, n_steps, _WithRudderStart(ctrl, ship.gear), diverged=ship.runaway,
+                            step=step)
 
 
 def integrate_manoeuvre(ship: Ship, manoeuvre, dt: float | None = None, X0: np.ndarray | None = None):

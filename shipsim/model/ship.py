@@ -66,9 +66,10 @@ class ShipBase:
         """Default integration step [s]: min(L/U0 / 50, (max angle / max rate) / 15).
 
         Fifty steps per ship length travelled resolve the hull dynamics, and fifteen steps across a full
-        rudder movement resolve the steering gear, whose rate limit puts a kink in δ(t) that RK4 crosses at
-        third order. With this rule the turning figures of the bundled ships are within 1e-5 relative of a
-        DOP853 rtol 1e-10 reference (tests/test_mariner.py, benchmarks/engine.py).
+        rudder movement resolve the steering gear (the kink where a lag gear leaves its rate limit is an
+        in-step event, see shipsim.simulate; the ideal gear's falls on a step end by construction). With
+        this rule the turning figures of the bundled ships are within 1e-5 relative of a DOP853 rtol 1e-10
+        reference (tests/test_mariner.py, benchmarks/engine.py).
         """
         return min(self.time_scale / 50.0, (self.gear.max_angle / self.gear.max_rate) / 15.0)
 

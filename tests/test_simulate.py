@@ -1,0 +1,65 @@
+"""The orchestrator's own duties (shipsim.simulate): the steering-gear event and the fused step.
+
+Oracle for the gear event: DOP853 (rtol 1e-12) integrated in two pieces split where the Mariner's lag gear
+(T_δ = 1 s, 5 °/s) leaves its rate limit, so no adaptive step straddles the kink; the engine must then be
+fourth order at steps that do not divide that instant (tolerance: observed order ≥ 3.7)."""
+import math
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from shipsim import simulate
+from shipsim.model.ship import IDELTA, IPSI, IU, IX, IY
+from conftest import turning
+
+
+def _reference(ship, angle, t_end):
+    target = math.radians(angle)
+    rate, tc = ship.gear.max_rate, ship.gear.time_constant
+    t_s = (target - rate * tc) / rate
+    cmd = np.array([target])
+
+    def f(first):
+        def g(t, s):
+            out = ship.derivatives(s[None, :], cmd, 1.0)[0]
+            out[IDELTA] = rate if first else (target - s[IDELTA]) / tc
+            return out
+        return g
+
+    s0 = np.zeros(7)
+    s0[IU] = ship.U0
+    a = solve_ivp(f(True), (0.0, t_s), s0, method="DOP853", rtol=1e-12, atol=1e-12)
+    s1 = a.y[:, -1].copy()
+    s1[IDELTA] = rate * t_s
+    b = solve_ivp(f(False), (t_s, t_end + 1.0), s1, method="DOP853", rtol=1e-12, atol=1e-12, dense_output=True)
+    return b.sol
+
+
+def _errors(ship, sol, steps, t_end=60.0):
+    errs = []
+    for dt in steps:
+        res, _, _ = simulate.integrate_manoeuvre(ship, turning([35.0], change=1e6, max_s=t_end, dt=dt))
+        S, R = res.states[-1, 0], sol(res.t[-1])
+        errs.append(max(math.hypot(S[IX] - R[IX], S[IY] - R[IY]) / ship.L, abs(S[IPSI] - R[IPSI])))
+    return errs
+
+
+def test_lag_gear_kink_is_an_event_and_rk4_stays_fourth_order(mariner, monkeypatch):
+    sol = _reference(mariner, 35.0, 60.0)
+    steps = (0.47, 0.235, 0.1175)  # the kink at 6 s falls inside a step at each of them
+    errs = _errors(mariner, sol, steps)
+    orders = [math.log2(errs[i] / errs[i + 1]) for i in range(2)]
+    # without the event the kink costs accuracy: the same steps with the wrapper told there is no gear
+    plain = simulate._WithRudderStart
+    monkeypatch.setattr(simulate, "_WithRudderStart", lambda ctrl, gear=None: plain(ctrl, None))
+    worse = _errors(mariner, sol, steps)
+    print("with the event", errs, "orders", orders, "; without", worse)
+    assert min(orders) >= 3.7 and errs[0] < 2e-7
+    assert all(w > 10 * e for w, e in zip(worse, errs))
+
+
+def test_gear_event_leaves_the_command_and_the_record_alone(mariner):
+    """Splitting at the gear's kink changes no command: the recorded commands stay the manoeuvre's."""
+    res, _, _ = simulate.integrate_manoeuvre(mariner, turning([35.0, -20.0], change=1e6, max_s=30.0, dt=0.48))
+    assert np.allclose(np.degrees(res.controls[:, 0, 0]), 35.0) and np.allclose(np.degrees(res.controls[:, 1, 0]), -20.0)
+    assert abs(math.degrees(res.states[-1, 0, IDELTA]) - 35.0) < 1e-3
