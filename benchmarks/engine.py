@@ -186,38 +186,47 @@ def main(argv=None) -> int:
     print(f"Mariner, 35° turning circle, {DURATION:g} s, default step {ship.default_dt():.4f} s "
           f"({int(DURATION / ship.default_dt())} steps)")
 
+    # Timings that are compared are taken interleaved, three rounds, and the best of each kept: the machine's
+    # load changes within a run, and the minimum is the figure least disturbed by it.
     n_ivp = 5 if args.quick else 20
-    with np.errstate(divide="ignore", invalid="ignore"):  # dt = 0: the rudder moves at its rate limit
-        ivp_times = [ivp_run(ship, a, "RK45", 1e-6)[0] for a in np.linspace(5, 35, n_ivp)]
-        ivp_np_times = [ivp_run(ship, a, "RK45", 1e-6, reference=True)[0] for a in np.linspace(5, 35, n_ivp)]
-    t_ivp = float(np.mean(ivp_times))
-    t_ivp_np = float(np.mean(ivp_np_times))
+    angles_ivp = np.linspace(5, 35, n_ivp)
     engine_run(ship, [35.0])  # load the extension once
-    t_single = min(engine_run(ship, [35.0])[0] for _ in range(3))
+    sizes = [100] if args.quick else [100, 1000]
+    best = {"ivp": math.inf, "ivp_np": math.inf, 1: math.inf, **{n: math.inf for n in sizes}}
+    for _ in range(3):
+        with np.errstate(divide="ignore", invalid="ignore"):  # dt = 0: the rudder moves at its rate limit
+            best["ivp"] = min(best["ivp"], float(np.mean([ivp_run(ship, a, "RK45", 1e-6)[0] for a in angles_ivp])))
+            best["ivp_np"] = min(best["ivp_np"], float(np.mean([ivp_run(ship, a, "RK45", 1e-6, reference=True)[0]
+                                                                  for a in angles_ivp])))
+        best[1] = min(best[1], engine_run(ship, [35.0])[0])
+        for n in sizes:
+            best[n] = min(best[n], engine_run(ship, np.linspace(5, 35, n))[0] / n)
+    t_ivp, t_ivp_np, t_single = best["ivp"], best["ivp_np"], best[1]
     print(f"\nsolve_ivp RK45 rtol 1e-6 loop, compiled right-hand side: {1e3 * t_ivp:8.2f} ms per manoeuvre "
           f"(mean of {n_ivp}; the strict comparison: the same code the engine calls)")
     print(f"solve_ivp RK45 rtol 1e-6 loop, numpy right-hand side   : {1e3 * t_ivp_np:8.2f} ms per manoeuvre")
-    print(f"engine N = 1 (best of 3)     : {1e3 * t_single:9.2f} ms per manoeuvre   "
+    print(f"engine N = 1                 : {1e3 * t_single:9.2f} ms per manoeuvre   "
           f"(target: no slower than solve_ivp; solve_ivp/engine = {t_ivp / t_single:.2f} compiled, "
           f"{t_ivp_np / t_single:.2f} numpy)")
-    sizes = [100] if args.quick else [100, 1000, 10000]
-    totals = {}
     for n in sizes:
-        if n > 1000:  # the trajectory of 10 000 runs would not fit the memory target: chunks of 1000
-            t0 = time.perf_counter()
-            for i in range(0, n, 1000):
-                engine_run(ship, np.linspace(5, 35, n)[i:i + 1000])
-            dt_run = time.perf_counter() - t0
-        else:
-            dt_run, res, _ = engine_run(ship, np.linspace(5, 35, n))
-        totals[n] = dt_run
-        per = dt_run / n
+        per = best[n]
         print(f"engine N = {n:<5d}             : {1e3 * per:9.3f} ms per manoeuvre   "
-              f"total {dt_run:6.2f} s; {t_ivp / per:6.1f}x the compiled solve_ivp loop, {t_ivp_np / per:6.1f}x "
+              f"{t_ivp / per:6.1f}x the compiled solve_ivp loop, {t_ivp_np / per:6.1f}x "
               f"the numpy one (targets at N = 1000: <= 2 ms, >= 30x)")
+    print("(each the best of three interleaved rounds)")
+    totals = {}
+    if not args.quick:
+        totals[1000] = best[1000] * 1000
+        t0 = time.perf_counter()  # the trajectory of 10 000 runs would not fit the memory target: chunks of 1000
+        for i in range(0, 10000, 1000):
+            engine_run(ship, np.linspace(5, 35, 10000)[i:i + 1000])
+        totals[10000] = time.perf_counter() - t0
+        print(f"engine N = 10000 (chunks)    : {1e3 * totals[10000] / 10000:9.3f} ms per manoeuvre "
+              f"({t_ivp / (totals[10000] / 10000):.1f}x the compiled solve_ivp loop)")
     if 10000 in totals:
         expo = math.log(totals[10000] / totals[1000]) / math.log(10.0)
-        print(f"cost growth: exponent of total time vs N from 1000 to 10000 = {expo:.3f} (target 0.9-1.1)")
+        print(f"cost growth: exponent of total time vs N from 1000 (best) to 10000 (one run) = {expo:.3f} "
+              "(target 0.9-1.1)")
         t2 = parallel_run(list(np.linspace(5, 35, 10000)), workers=2)
         print(f"--workers 2, N = 10000       : {1e3 * t2 / 10000:9.3f} ms per manoeuvre (target <= 1 ms)")
         print(f"peak RSS, summary-only batch of N = 10000: {summary_batch_peak_rss_mb(10000):.0f} MB (target <= 300 MB)")
@@ -235,8 +244,8 @@ def main(argv=None) -> int:
         print(f"  engine dt = {dt:.4f} s : {errs[k]:.3e}" + ("   (target at the default step: <= 1e-5)" if k == 1 else ""))
     rk45 = rel_err(ivp_figures(ship, 35.0, "RK45", 1e-6, 1e-9), ref)
     print(f"  solve_ivp RK45 rtol 1e-6: {rk45:.3e}")
-    print("  (below about 3e-7 these figure errors are those of reading the figures off sampled trajectories, "
-          "not of the integration)")
+    print(f"  observed order on the figures: {math.log2(errs[1] / errs[2]):.2f} (dt -> dt/2), "
+          f"{math.log2(errs[2] / errs[4]):.2f} (dt/2 -> dt/4)")
 
     t_k, ref_sol = exact_rudder_reference(ship, 35.0)
     print(f"\nObserved order on the state at t = {DURATION:g} s, from the default step down (the gear leaves its "

@@ -107,10 +107,15 @@ class _WithRudderStart:
         if self._ctrl_events or self.gear is not None:  # the engine checks for events only if asked to
             self.event_time = self._event_time
 
+    _settled = None  # the commands under which every rudder had left its rate limit (no gear event to come)
+
     def controls(self, t, X, idx):
         cmd = np.asarray(self.ctrl.controls(t, X, idx), float).reshape(len(idx))
         self._cmd, self._idx = cmd, idx
-        return np.column_stack([cmd, X[:, IDELTA]])
+        out = np.empty((len(idx), 2))
+        out[:, 0] = cmd
+        out[:, 1] = X[:, IDELTA]
+        return out
 
     def stop(self, t, X, idx):
         return self.ctrl.stop(t, X, idx)
@@ -118,9 +123,12 @@ class _WithRudderStart:
     def _gear_switch(self, t0, t1, X0):
         """Time in (t0, t1) at which the rudder leaves its rate limit under the held command, else NaN [s]."""
         g = self.gear
-        cmd = self._cmd if len(self._idx) == X0.shape[0] else np.full(X0.shape[0], np.nan)
+        cmd = self._cmd
+        if self._settled is not None and self._settled.shape == cmd.shape and np.array_equal(self._settled, cmd):
+            return np.full(len(cmd), np.nan)  # the lag phase lasts until the command changes
         gap = np.abs(np.clip(cmd, -g.max_angle, g.max_angle) - X0[:, IDELTA]) - g.max_rate * g.time_constant
         ts = t0 + gap / g.max_rate
+        self._settled = cmd if not (gap > 0).any() else None
         return np.where((gap > 0) & (ts < t1), ts, np.nan)
 
     def _event_time(self, t0, X0, t1, X1, idx):
@@ -137,6 +145,7 @@ class _WithRudderStart:
         mine = self._ctrl_hit[pos]
         if mine.any():
             cmd[mine] = np.asarray(self.ctrl.on_event(te[mine], Xe[mine], idx[mine]), float).reshape(-1)
+            self._settled = None
         return np.column_stack([cmd, Xe[:, IDELTA]])
 
 

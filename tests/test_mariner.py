@@ -16,13 +16,14 @@ def port_turn(mariner):
 def test_port_turn_matches_independent_reference(port_turn):
     """35° port turn after a 100 s zero-rudder approach, default step, against tests/oracles/mariner_reference
     (the data-sheet equations written out independently, DOP853 rtol 1e-10, event-located figures).
-    Tolerance 1e-5 relative (RK4 at the default step; the figures agree to about 1e-6)."""
+    Tolerance 1e-6 relative (RK4 at the default step, the gear's kink an in-step event; the figures agree to
+    about 4e-8)."""
     m = port_turn.runs[0].metrics
     r = ref.turning_circle(-35.0, approach_s=100.0)
     print("shipsim:", m.advance_m, m.transfer_m, m.tactical_diameter_m, "reference:", r)
     assert m.t_order_s == pytest.approx(100.0, abs=1e-9)
     for key in ("advance_m", "transfer_m", "tactical_diameter_m", "time_to_90_s", "time_to_180_s"):
-        assert getattr(m, key) == pytest.approx(r[key], rel=1e-5), key
+        assert getattr(m, key) == pytest.approx(r[key], rel=1e-6), key
     # the heading had already drifted to starboard at the order (propeller asymmetry): measured from there
     assert r["psi_order_deg"] > 1.0
     assert math.degrees(port_turn.runs[0].trajectory.psi[port_turn.runs[0].k_order]) == pytest.approx(
