@@ -148,12 +148,13 @@ static const char *names[NBUF] = {"X", "dcmd", "h", "dstart", "rows", "extra", "
 
 /* Parse the arguments shared by rhs() and rk4(); on success the buffers are held in b (release them). */
 static int parse(PyObject *args, Py_buffer *b, PyObject **objs, Ship *S, Py_ssize_t *n, Py_ssize_t *ne,
-                 Py_ssize_t *nrows) {
+                 Py_ssize_t *nrows, Py_ssize_t *K) {
     int k;
     for (k = 0; k < NBUF; k++) b[k].obj = NULL;
-    if (!PyArg_ParseTuple(args, "OOOOOOOpOOOOOOOOOO", &objs[0], &objs[1], &objs[2], &objs[3], &objs[4], &objs[5],
+    *K = 1;
+    if (!PyArg_ParseTuple(args, "OOOOOOOpOOOOOOOOOO|n", &objs[0], &objs[1], &objs[2], &objs[3], &objs[4], &objs[5],
                           &objs[6], &S->hull_on, &objs[7], &objs[8], &objs[9], &objs[10], &objs[11], &objs[12],
-                          &objs[13], &objs[14], &objs[15], &objs[16]))
+                          &objs[13], &objs[14], &objs[15], &objs[16], K))
         return -1;
     for (k = 0; k < NBUF; k++)
         if (getbuf(objs[k], &b[k], k == 6, 8, names[k]) < 0) return -1;
@@ -176,7 +177,7 @@ static int parse(PyObject *args, Py_buffer *b, PyObject **objs, Ship *S, Py_ssiz
     *ne = b[5].len / 8 / 3;
     *nrows = b[4].len / 8;
     const Py_ssize_t N = *n, M = S->M, V = S->V, W = S->W;
-    if (b[0].len != N * 7 * 8 || b[6].len != N * 7 * 8 || b[2].len != N * 8 || b[3].len != N * 8 ||
+    if (*K < 1 || b[0].len != N * 7 * 8 || b[6].len != *K * N * 7 * 8 || b[2].len != N * 8 || b[3].len != N * 8 ||
         b[9].len != M * 8 || b[10].len != 3 * M * V * 8 || V < 1 || W < 1 || b[7].len != 4 * 8 ||
         b[14].len != 3 * 8 || b[16].len != 3 * 8 || (*ne != 0 && *ne != N) ||
         (*nrows != N && !(*nrows == 0 && V == 1 && W == 1))) {
@@ -201,11 +202,15 @@ static PyObject *run(PyObject *args, int fused) {
     PyObject *objs[NBUF];
     Py_buffer b[NBUF];
     Ship S;
-    Py_ssize_t n, ne, nrows;
+    Py_ssize_t n, ne, nrows, K;
     PyObject *result = NULL;
     double monos_stack[64];
     double *monos = monos_stack;
-    if (parse(args, b, objs, &S, &n, &ne, &nrows) < 0) goto done;
+    if (parse(args, b, objs, &S, &n, &ne, &nrows, &K) < 0) goto done;
+    if (!fused && K != 1) {
+        PyErr_SetString(PyExc_ValueError, "_rhs.rhs: one evaluation per call");
+        goto done;
+    }
     if (fused && ne) {
         PyErr_SetString(PyExc_ValueError, "_rhs.rk4: external forces depend on time; use rhs()");
         goto done;
@@ -232,18 +237,25 @@ static PyObject *run(PyObject *args, int fused) {
             rhs_row(&S, x, dcmd[i], h[i], dstart[i], c, w, ne ? ex : NULL, o, monos);
             continue;
         }
-        /* classical RK4, in the operation order of shipsim.engine.rk4_step (same bits) */
+        /* K classical RK4 steps, each in the operation order of shipsim.engine.rk4_step (same bits); out is
+         * (K, n, 7), the state after each step. The first step's start angle is dstart (= x[6] as the engine
+         * passes it), each later step's the angle it starts from, as the engine would pass it. */
         double k1[7], k2[7], k3[7], k4[7], xs[7];
         const double hh = h[i], half = 0.5 * hh, sixth = hh / 6.0;
         int j;
-        rhs_row(&S, x, dcmd[i], hh, dstart[i], c, w, NULL, k1, monos);
-        for (j = 0; j < 7; j++) xs[j] = x[j] + half * k1[j];
-        rhs_row(&S, xs, dcmd[i], hh, dstart[i], c, w, NULL, k2, monos);
-        for (j = 0; j < 7; j++) xs[j] = x[j] + half * k2[j];
-        rhs_row(&S, xs, dcmd[i], hh, dstart[i], c, w, NULL, k3, monos);
-        for (j = 0; j < 7; j++) xs[j] = x[j] + hh * k3[j];
-        rhs_row(&S, xs, dcmd[i], hh, dstart[i], c, w, NULL, k4, monos);
-        for (j = 0; j < 7; j++) o[j] = x[j] + sixth * (((k1[j] + 2.0 * k2[j]) + 2.0 * k3[j]) + k4[j]);
+        for (Py_ssize_t st = 0; st < K; st++) {
+            const double *xk = st == 0 ? x : out + ((st - 1) * n + i) * 7;
+            const double ds = st == 0 ? dstart[i] : xk[6];
+            double *ok = out + (st * n + i) * 7;
+            rhs_row(&S, xk, dcmd[i], hh, ds, c, w, NULL, k1, monos);
+            for (j = 0; j < 7; j++) xs[j] = xk[j] + half * k1[j];
+            rhs_row(&S, xs, dcmd[i], hh, ds, c, w, NULL, k2, monos);
+            for (j = 0; j < 7; j++) xs[j] = xk[j] + half * k2[j];
+            rhs_row(&S, xs, dcmd[i], hh, ds, c, w, NULL, k3, monos);
+            for (j = 0; j < 7; j++) xs[j] = xk[j] + hh * k3[j];
+            rhs_row(&S, xs, dcmd[i], hh, ds, c, w, NULL, k4, monos);
+            for (j = 0; j < 7; j++) ok[j] = xk[j] + sixth * (((k1[j] + 2.0 * k2[j]) + 2.0 * k3[j]) + k4[j]);
+        }
     }
     Py_INCREF(objs[6]);
     result = objs[6];
@@ -267,7 +279,7 @@ static PyMethodDef methods[] = {
     {"rhs", rhs, METH_VARARGS,
      "rhs(X, dcmd, h, dstart, rows, extra, out, hull_on, hp, parent, var, C, const, rud, cf, rb, Minv, gear) -> out"},
     {"rk4", rk4, METH_VARARGS,
-     "rk4(X, ...same as rhs, extra empty...) -> out: one classical RK4 step of length h per run"},
+     "rk4(X, ...same as rhs, extra empty..., K=1) -> out (K, n, 7): K classical RK4 steps of length h per run"},
     {NULL, NULL, 0, NULL}};
 
 static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_rhs",

@@ -20,6 +20,7 @@ from typing import Callable, Protocol
 import numpy as np
 
 OK, STOPPED, DIVERGED, TIME_LIMIT = "ok", "stopped", "diverged", "time_limit"
+CHUNK = 256  # the most steps one multi-step call may take
 
 
 def rk4_step(f: Callable, t, X: np.ndarray, h) -> np.ndarray:
@@ -45,6 +46,9 @@ class Controller(Protocol):
     # optional:
     # event_time(t0, X0, t1, X1, idx) -> times in [t0, t1] of an event in the step, NaN where none [s]
     # on_event(te, Xe, idx) -> controls (len(idx), m) from the event on (and updates the controller's state)
+    # steady_steps(t, idx) -> int: for how many steps from the one starting at t the controls stay those just
+    #     returned, with no event, whatever the states (controls() would return them and change nothing)
+    # stop_many(ts (K,), Xs (K, k, n), idx) -> (K, k) bool: stop() at each of K times, without side effects
 
 
 @dataclass
@@ -84,7 +88,8 @@ def generic_step(f: Callable) -> Callable:
 
 
 def integrate(f: Callable, X0: np.ndarray, dt: float, n_steps: int, controller: Controller,
-              diverged: Callable | None = None, t0: float = 0.0, step: Callable | None = None) -> EngineResult:
+              diverged: Callable | None = None, t0: float = 0.0, step: Callable | None = None,
+              multi_step: Callable | None = None) -> EngineResult:
     """Integrate N runs with RK4 at fixed step.
 
     Parameters
@@ -107,6 +112,11 @@ def integrate(f: Callable, X0: np.ndarray, dt: float, n_steps: int, controller: 
     step : callable, optional
         step(t, X, C, h, rows) -> X after one step: a fused RK4 step of the same f, giving the same bits as
         :func:`generic_step` (e.g. compiled, see shipsim.model.kernel); default generic_step(f).
+    multi_step : callable, optional
+        multi_step(X, C, h, K, rows) -> (Xs (K, k, n), Cs (K, k, m)): K such steps under steady controls, the
+        states after each and the controls of each (as the controller would have returned them). Used, with
+        a controller that has ``steady_steps`` and ``stop_many``, to take up to CHUNK steps per call; the
+        result is the same, bit for bit, as stepping one at a time.
     """
     step = generic_step(f) if step is None else step
     X0 = np.asarray(X0, dtype=float)
@@ -131,13 +141,21 @@ def integrate(f: Callable, X0: np.ndarray, dt: float, n_steps: int, controller: 
     has_events = hasattr(controller, "event_time")
     X = X0.copy()
     C = C0
+    chunked = multi_step is not None and hasattr(controller, "steady_steps") and hasattr(controller, "stop_many")
     k = 0
+    n_used = 1
     with np.errstate(all="ignore"):
-        for k in range(n_steps):
+        while k < n_steps:
             if k > 0:
                 C = np.asarray(controller.controls(t[k], X, active), float).reshape(len(active), m)
-            if k > 0:
                 controls[k] = controls[k - 1]
+            K = min(int(controller.steady_steps(t[k], active)), n_steps - k, CHUNK) if chunked else 1
+            if K >= 2:
+                k, n_used, active, X = _chunk(k, K, X, C, dt, t, active, states, controls, last, status, reason,
+                                              multi_step, controller, diverged)
+                if active.size == 0:
+                    break
+                continue
             controls[k, active] = C
             Xn = step(t[k], X, C, dt, active)
             if has_events:
@@ -154,6 +172,7 @@ def integrate(f: Callable, X0: np.ndarray, dt: float, n_steps: int, controller: 
             states[k + 1] = states[k]
             states[k + 1, active] = Xn
             last[active] = k + 1
+            n_used = k + 2
             keep = np.ones(len(active), dtype=bool)
             why = None if diverged is None else diverged(Xn)
             if why is not None:
@@ -169,9 +188,38 @@ def integrate(f: Callable, X0: np.ndarray, dt: float, n_steps: int, controller: 
                 active, X = active[keep], Xn[keep]
             else:
                 X = Xn
+            k += 1
             if active.size == 0:
                 break
-    n_used = k + 2 if n_steps > 0 else 1
     controls[n_used - 1] = controls[max(n_used - 2, 0)]
     return EngineResult(t=t[:n_used], states=states[:n_used], controls=controls[:n_used], last=last,
                         status=status, reason=reason)
+
+
+def _chunk(k, K, X, C, dt, t, active, states, controls, last, status, reason, multi_step, controller, diverged):
+    """Steps k … k+K−1 in one multi-step call, recorded exactly as K single steps would record them: each run
+    ends at its first divergence or stop (divergence first), its later rows repeat its last ones.
+    Returns (next step, samples used, runs still active, their states)."""
+    Xs, Cs = multi_step(X, C, dt, K, active)
+    na, n = X.shape
+    why = None if diverged is None else diverged(Xs.reshape(K * na, n))
+    bad = np.zeros((K, na), bool) if why is None else (why != "").reshape(K, na)
+    ev = bad | np.asarray(controller.stop_many(t[k + 1:k + 1 + K], Xs, active), bool)
+    ended = ev.any(axis=0)
+    end = np.where(ended, ev.argmax(axis=0), K - 1)  # chunk index of each run's last state
+    rows = np.nonzero(ended)[0]
+    div = rows[bad[end[rows], rows]]
+    stp = rows[~bad[end[rows], rows]]
+    status[active[div]] = DIVERGED
+    if div.size:
+        reason[active[div]] = why.reshape(K, na)[end[div], div]
+    status[active[stp]] = STOPPED
+    sel = (np.minimum(np.arange(K)[:, None], end[None, :]), np.arange(na)[None, :])
+    states[k + 1:k + 1 + K] = states[k]
+    states[k + 1:k + 1 + K, active] = Xs[sel]
+    controls[k + 1:k + K] = controls[k]
+    controls[k:k + K, active] = Cs[sel]
+    last[active] = k + 1 + end
+    keep = ~ended
+    n_used = k + 2 + (int(end.max()) if not keep.any() else K - 1)
+    return k + K, n_used, active[keep], Xs[K - 1][keep]

@@ -106,6 +106,15 @@ class _WithRudderStart:
         self._ctrl_events = hasattr(ctrl, "event_time")
         if self._ctrl_events or self.gear is not None:  # the engine checks for events only if asked to
             self.event_time = self._event_time
+        if hasattr(ctrl, "steady_steps") and not self._ctrl_events:  # several steps per engine call
+            self.steady_steps = self._steady_steps
+            self.stop_many = ctrl.stop_many
+
+    def _steady_steps(self, t, idx) -> int:
+        if self.gear is not None and not (self._settled is not None and self._settled.shape == self._cmd.shape
+                                          and np.array_equal(self._settled, self._cmd)):
+            return 1  # the gear may still leave its rate limit (an event): one step at a time
+        return self.ctrl.steady_steps(t, idx)
 
     _settled = None  # the commands under which every rudder had left its rate limit (no gear event to come)
 
@@ -216,12 +225,22 @@ def _integrate(ship: Ship, ctrl, n_runs: int, n_steps: int, dt: float, X0=None, 
             out[:, IY] += ce
         return out
 
-    step = None
+    step = multi_step = None
     fused = getattr(ship, "rk4_stepper", None)
     if extra is None and cur is None and fused is not None and (fused := fused()) is not None:
         step = lambda t, X, C, h, rows: fused(X, C[:, 0], h, C[:, 1], rows)  # noqa: E731 (same bits as f)
+        many = ship.rk4_multistepper()
+
+        def multi_step(X, C, h, K, rows):
+            Xs = many(X, C[:, 0], h, K, rows)
+            Cs = np.empty((K,) + C.shape)  # what _WithRudderStart.controls would have returned at each step
+            Cs[:, :, 0] = C[:, 0]
+            Cs[0, :, 1] = X[:, IDELTA]
+            Cs[1:, :, 1] = Xs[:-1, :, IDELTA]
+            return Xs, Cs
+
     return engine.integrate(f, X0, dt, n_steps, _WithRudderStart(ctrl, ship.gear), diverged=ship.runaway,
-                            step=step)
+                            step=step, multi_step=multi_step)
 
 
 def integrate_manoeuvre(ship: Ship, manoeuvre, dt: float | None = None, X0: np.ndarray | None = None):

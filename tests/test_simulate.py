@@ -63,3 +63,35 @@ def test_gear_event_leaves_the_command_and_the_record_alone(mariner):
     res, _, _ = simulate.integrate_manoeuvre(mariner, turning([35.0, -20.0], change=1e6, max_s=30.0, dt=0.48))
     assert np.allclose(np.degrees(res.controls[:, 0, 0]), 35.0) and np.allclose(np.degrees(res.controls[:, 1, 0]), -20.0)
     assert abs(math.degrees(res.states[-1, 0, IDELTA]) - 35.0) < 1e-3
+
+
+def _same(a, b):
+    assert np.array_equal(a.t, b.t) and np.array_equal(a.last, b.last)
+    assert np.array_equal(a.states, b.states, equal_nan=True)
+    assert np.array_equal(a.controls, b.controls, equal_nan=True)
+    assert list(a.status) == list(b.status) and list(a.reason) == list(b.reason)
+
+
+def test_chunked_steps_give_the_bits_of_single_steps(monkeypatch):
+    """Turning circles integrate many steps per engine call; the result equals stepping one at a time, to the
+    bit: runs that stop or diverge inside a chunk, the order step, a lag gear's settling, the time limit."""
+    from shipsim import engine
+    from shipsim.io import load_ship
+    from conftest import DATA, SHIPS
+
+    cases = [(SHIPS / "mariner.yaml", turning([35.0, -20.0, 5.0, 10.0], approach_s=30.0, change=90.0, max_s=300.0)),
+             (SHIPS / "dtmb5512.yaml", turning([35.0, -35.0, 15.0], approach_s=3.3, change=400.0, max_s=60.0)),
+             (SHIPS / "mariner.yaml", turning([5.0, 35.0], change=720.0, max_s=100.0)),
+             (DATA / "dtmb5512_thesis_printed.yaml", turning([35.0, 10.0, -35.0], approach_s=1.0, change=720.0,
+                                                             max_s=120.0))]
+    seen = set()
+    for path, man in cases:
+        ship = load_ship(path)[0]
+        fast = simulate.integrate_manoeuvre(ship, man)[0]
+        monkeypatch.setattr(engine, "CHUNK", 1)
+        slow = simulate.integrate_manoeuvre(ship, man)[0]
+        monkeypatch.undo()
+        print(path.stem, list(fast.status), fast.last)
+        _same(fast, slow)
+        seen |= set(fast.status)
+    assert seen == {"stopped", "diverged", "time_limit"}

@@ -95,6 +95,18 @@ class TurningController:
         change = self.sign[idx] * (X[:, IPSI] - self.psi_order[idx])
         return change >= self.stop_change
 
+    def steady_steps(self, t, idx) -> int:
+        """Steps from the one starting at t [s] over which the command stays what controls() returned: up to the
+        order (which records the heading), then for ever."""
+        k = self._step(t)
+        return self.n_order - k if k < self.n_order else 1 << 30
+
+    def stop_many(self, ts, Xs, idx):
+        """:meth:`stop` at each time of ts (K,) [s] for states Xs (K, len(idx), 7): a (K, len(idx)) mask."""
+        after = np.rint(np.asarray(ts) / self.dt).astype(np.int64) > self.n_order
+        change = self.sign[idx] * (Xs[:, :, IPSI] - self.psi_order[idx])
+        return after[:, None] & (change >= self.stop_change)
+
 
 @dataclass(frozen=True)
 class InitialTurning:

@@ -139,3 +139,12 @@ def rk4_step(params: dict, X, delta_cmd, dt, delta_start=None, rows=None) -> np.
     ``shipsim.engine.rk4_step`` on :func:`derivatives` (so the same bits), in one call."""
     X, dcmd, h, ds, r = _args(params, X, delta_cmd, dt, delta_start, rows)
     return _impl("rk4")(X, dcmd, h, ds, r, _NO_EXTRA, np.empty_like(X), *_tail(params))
+
+
+def rk4_steps(params: dict, X, delta_cmd, dt: float, k: int, rows=None) -> np.ndarray:
+    """k RK4 steps of length dt [s] from states X (N, 7) under a held command δ_c [rad], each step's rudder start
+    angle the one it starts from (as the engine passes it): the states after each step, (k, N, 7) — the same
+    bits as k calls of :func:`rk4_step`."""
+    X, dcmd, h, ds, r = _args(params, X, delta_cmd, dt, None, rows)
+    out = np.empty((int(k),) + X.shape)
+    return _impl("rk4")(X, dcmd, h, ds, r, _NO_EXTRA, out, *_tail(params), int(k))

@@ -256,6 +256,17 @@ class Ship(ShipBase):
         return lambda X, delta_cmd, h, delta_start=None, rows=None: rk4_step(params, X, delta_cmd, h, delta_start,
                                                                               rows)
 
+    def rk4_multistepper(self):
+        """``steps(X, delta_cmd, h, k, rows) -> (k, N, 7)``: k fused RK4 steps under a held command, each with the
+        rudder start angle it starts from (the same bits as k calls of :meth:`rk4_stepper`), or None on the
+        numpy path."""
+        params = self._kernel()
+        if params is None:
+            return None
+        from shipsim.model.kernel import rk4_steps
+
+        return lambda X, delta_cmd, h, k, rows=None: rk4_steps(params, X, delta_cmd, h, k, rows)
+
     def derivatives_reference(self, X: np.ndarray, delta_cmd: np.ndarray, dt: float, delta_start=None,
                               rows=None, extra=None) -> np.ndarray:
         """:meth:`derivatives` by the components' numpy code (the reference the compiled kernel is tested on)."""
