@@ -21,6 +21,7 @@ import numpy as np
 
 OK, STOPPED, DIVERGED, TIME_LIMIT = "ok", "stopped", "diverged", "time_limit"
 CHUNK = 256  # the most steps one multi-step call may take
+CHUNK_ROWS = 16384  # … and the most states (steps × runs) it may return, so they stay in the CPU's cache
 
 
 def rk4_step(f: Callable, t, X: np.ndarray, h) -> np.ndarray:
@@ -149,7 +150,8 @@ def integrate(f: Callable, X0: np.ndarray, dt: float, n_steps: int, controller: 
             if k > 0:
                 C = np.asarray(controller.controls(t[k], X, active), float).reshape(len(active), m)
                 controls[k] = controls[k - 1]
-            K = min(int(controller.steady_steps(t[k], active)), n_steps - k, CHUNK) if chunked else 1
+            K = (min(int(controller.steady_steps(t[k], active)), n_steps - k, CHUNK,
+                     max(2, CHUNK_ROWS // len(active))) if chunked else 1)
             if K >= 2:
                 k, n_used, active, X = _chunk(k, K, X, C, dt, t, active, states, controls, last, status, reason,
                                               multi_step, controller, diverged)
