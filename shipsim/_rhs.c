@@ -51,33 +51,67 @@ typedef struct {
     Py_ssize_t M, V, nR, nCF, W;
 } Ship;
 
-/* dX/dt of one run: state x[7], command dcmd [rad], step h [s], rudder angle at the step's start [rad],
- * coefficient column c and mass-matrix column w of the run, external forces ex[3] (or NULL). */
-static void rhs_row(const Ship *S, const double *x, double dcmd, double h, double dstart, Py_ssize_t c,
-                    Py_ssize_t w, const double *ex, double *o, double *monos) {
+typedef double v2d __attribute__((vector_size(16))); /* two runs side by side: the same IEEE operations per lane */
+
+/* Hull force of one run (X, Y, N added to F): the polynomial in u', v', r', δ_set made dimensional. */
+static void hull_row(const Ship *S, const double *x, Py_ssize_t c, double *F, double *monos) {
+    const double u = x[3], v = x[4], r = x[5], d = x[6];
+    const double U = sqrt(u * u + v * v);
+    const Py_ssize_t M = S->M, V = S->V;
+    const double U0h = S->hp[0], Lh = S->hp[1], sgn = S->hp[2], hra = S->hp[3];
+    const double vars[4] = {(u - U0h) / U, v / U, r * (Lh / U), sgn * d};
+    const double *Cc = S->C + c * M * 3;
+    double a0 = 0.0, a1 = 0.0, a2 = 0.0;
+    for (Py_ssize_t j = 0; j < M; j++) { /* each monomial from its parent, then its three terms */
+        const double xv = vars[S->var[j]];
+        const double mj = S->parent[j] < 0 ? xv : monos[S->parent[j]] * xv;
+        monos[j] = mj;
+        a0 += Cc[3 * j] * mj;
+        a1 += Cc[3 * j + 1] * mj;
+        a2 += Cc[3 * j + 2] * mj;
+    }
+    const double q = hra * U * U;
+    F[0] += (a0 + S->cst[0 * V + c]) * q;
+    F[1] += (a1 + S->cst[1 * V + c]) * q;
+    F[2] += (a2 + S->cst[2 * V + c]) * q * Lh;
+}
+
+/* hull_row for two runs of the same coefficient column at once; each lane gives the bits hull_row gives. */
+static void hull_pair(const Ship *S, const double *xa, const double *xb, Py_ssize_t c, double *Fa, double *Fb,
+                      v2d *monos) {
+    const Py_ssize_t M = S->M, V = S->V;
+    const double U0h = S->hp[0], Lh = S->hp[1], sgn = S->hp[2], hra = S->hp[3];
+    const double Ua = sqrt(xa[3] * xa[3] + xa[4] * xa[4]), Ub = sqrt(xb[3] * xb[3] + xb[4] * xb[4]);
+    const v2d vars[4] = {{(xa[3] - U0h) / Ua, (xb[3] - U0h) / Ub}, {xa[4] / Ua, xb[4] / Ub},
+                         {xa[5] * (Lh / Ua), xb[5] * (Lh / Ub)}, {sgn * xa[6], sgn * xb[6]}};
+    const double *Cc = S->C + c * M * 3;
+    v2d a0 = {0.0, 0.0}, a1 = {0.0, 0.0}, a2 = {0.0, 0.0};
+    for (Py_ssize_t j = 0; j < M; j++) {
+        const v2d xv = vars[S->var[j]];
+        const v2d mj = S->parent[j] < 0 ? xv : monos[S->parent[j]] * xv;
+        monos[j] = mj;
+        const v2d c0 = {Cc[3 * j], Cc[3 * j]}, c1 = {Cc[3 * j + 1], Cc[3 * j + 1]}, c2 = {Cc[3 * j + 2], Cc[3 * j + 2]};
+        a0 += c0 * mj;
+        a1 += c1 * mj;
+        a2 += c2 * mj;
+    }
+    const double qa = hra * Ua * Ua, qb = hra * Ub * Ub;
+    Fa[0] += (a0[0] + S->cst[0 * V + c]) * qa;
+    Fa[1] += (a1[0] + S->cst[1 * V + c]) * qa;
+    Fa[2] += (a2[0] + S->cst[2 * V + c]) * qa * Lh;
+    Fb[0] += (a0[1] + S->cst[0 * V + c]) * qb;
+    Fb[1] += (a1[1] + S->cst[1 * V + c]) * qb;
+    Fb[2] += (a2[1] + S->cst[2 * V + c]) * qb * Lh;
+}
+
+/* dX/dt of one run, given the hull force already in F: state x[7], command dcmd [rad], step h [s], rudder
+ * angle at the step's start [rad], mass-matrix column w of the run, external forces ex[3] (or NULL). */
+static void rest_row(const Ship *S, const double *x, double dcmd, double h, double dstart, Py_ssize_t w,
+                     const double *ex, const double *Fh, double *o) {
     const double psi = x[2], u = x[3], v = x[4], r = x[5], d = x[6];
     const double U = sqrt(u * u + v * v);
-    double Fx = 0.0, Fy = 0.0, Fn = 0.0;
-    const Py_ssize_t M = S->M, V = S->V, W = S->W;
-    if (S->hull_on) {
-        const double U0h = S->hp[0], Lh = S->hp[1], sgn = S->hp[2], hra = S->hp[3];
-        const double vars[4] = {(u - U0h) / U, v / U, r * (Lh / U), sgn * d};
-        const double *Cc = S->C + c * M * 3;
-        double a0 = 0.0, a1 = 0.0, a2 = 0.0;
-        for (Py_ssize_t j = 0; j < M; j++) { /* each monomial from its parent, then its three terms */
-            const double xv = vars[S->var[j]];
-            const double mj = S->parent[j] < 0 ? xv : monos[S->parent[j]] * xv;
-            monos[j] = mj;
-            a0 += Cc[3 * j] * mj;
-            a1 += Cc[3 * j + 1] * mj;
-            a2 += Cc[3 * j + 2] * mj;
-        }
-        const double acc[3] = {a0, a1, a2};
-        const double q = hra * U * U;
-        Fx += (acc[0] + S->cst[0 * V + c]) * q;
-        Fy += (acc[1] + S->cst[1 * V + c]) * q;
-        Fn += (acc[2] + S->cst[2 * V + c]) * q * Lh;
-    }
+    double Fx = Fh[0], Fy = Fh[1], Fn = Fh[2];
+    const Py_ssize_t W = S->W;
     for (Py_ssize_t k = 0; k < S->nR; k++) {
         const double *p = S->rud + 12 * k;
         const double area = p[0], slope = p[1], stall = p[2], xR = p[3], yR = p[4], gam = p[5], tR = p[6];
@@ -142,6 +176,14 @@ static void rhs_row(const Ship *S, const double *x, double dcmd, double h, doubl
     o[6] = clip(rate, -max_rate, max_rate);
 }
 
+/* dX/dt of one run (coefficient column c). */
+static void rhs_row(const Ship *S, const double *x, double dcmd, double h, double dstart, Py_ssize_t c,
+                    Py_ssize_t w, const double *ex, double *o, double *monos) {
+    double F[3] = {0.0, 0.0, 0.0};
+    if (S->hull_on) hull_row(S, x, c, F, monos);
+    rest_row(S, x, dcmd, h, dstart, w, ex, F, o);
+}
+
 #define NBUF 17
 static const char *names[NBUF] = {"X", "dcmd", "h", "dstart", "rows", "extra", "out", "hp", "parent", "var",
                                   "C", "const", "rud", "cf", "rb", "Minv", "gear"};
@@ -198,6 +240,43 @@ static void release(Py_buffer *b) {
         if (b[k].obj) PyBuffer_Release(&b[k]);
 }
 
+/* K RK4 steps of two runs (rows a, b; coefficient column 0): the operations of the single-run loop in run(),
+ * with the hull polynomial of both runs evaluated together — the same bits per run. */
+static void rk4_pair(const Ship *S, const double *xa0, const double *xb0, const double *dc, const double *h,
+                     const double *ds0, const Py_ssize_t *w, Py_ssize_t n, Py_ssize_t K, Py_ssize_t ia, double *out,
+                     v2d *monos) {
+    double k1[2][7], k2[2][7], k3[2][7], k4[2][7], xs[2][7], F[2][3];
+    const double *xk[2];
+    const double half[2] = {0.5 * h[0], 0.5 * h[1]}, sixth[2] = {h[0] / 6.0, h[1] / 6.0};
+    for (Py_ssize_t st = 0; st < K; st++) {
+        xk[0] = st == 0 ? xa0 : out + ((st - 1) * n + ia) * 7;
+        xk[1] = st == 0 ? xb0 : out + ((st - 1) * n + ia + 1) * 7;
+        const double ds[2] = {st == 0 ? ds0[0] : xk[0][6], st == 0 ? ds0[1] : xk[1][6]};
+        int l, j;
+#define STAGE(XA, XB, KK)                                                                  \
+        for (l = 0; l < 2; l++) F[l][0] = F[l][1] = F[l][2] = 0.0;                         \
+        hull_pair(S, XA, XB, 0, F[0], F[1], monos);                                        \
+        rest_row(S, XA, dc[0], h[0], ds[0], w[0], NULL, F[0], KK[0]);                      \
+        rest_row(S, XB, dc[1], h[1], ds[1], w[1], NULL, F[1], KK[1]);
+        STAGE(xk[0], xk[1], k1)
+        for (l = 0; l < 2; l++)
+            for (j = 0; j < 7; j++) xs[l][j] = xk[l][j] + half[l] * k1[l][j];
+        STAGE(xs[0], xs[1], k2)
+        for (l = 0; l < 2; l++)
+            for (j = 0; j < 7; j++) xs[l][j] = xk[l][j] + half[l] * k2[l][j];
+        STAGE(xs[0], xs[1], k3)
+        for (l = 0; l < 2; l++)
+            for (j = 0; j < 7; j++) xs[l][j] = xk[l][j] + h[l] * k3[l][j];
+        STAGE(xs[0], xs[1], k4)
+#undef STAGE
+        for (l = 0; l < 2; l++) {
+            double *ok = out + (st * n + ia + l) * 7;
+            for (j = 0; j < 7; j++)
+                ok[j] = xk[l][j] + sixth[l] * (((k1[l][j] + 2.0 * k2[l][j]) + 2.0 * k3[l][j]) + k4[l][j]);
+        }
+    }
+}
+
 static PyObject *run(PyObject *args, int fused) {
     PyObject *objs[NBUF];
     Py_buffer b[NBUF];
@@ -206,6 +285,8 @@ static PyObject *run(PyObject *args, int fused) {
     PyObject *result = NULL;
     double monos_stack[64];
     double *monos = monos_stack;
+    v2d monos2_stack[64];
+    v2d *monos2 = monos2_stack;
     if (parse(args, b, objs, &S, &n, &ne, &nrows, &K) < 0) goto done;
     if (!fused && K != 1) {
         PyErr_SetString(PyExc_ValueError, "_rhs.rhs: one evaluation per call");
@@ -215,15 +296,24 @@ static PyObject *run(PyObject *args, int fused) {
         PyErr_SetString(PyExc_ValueError, "_rhs.rk4: external forces depend on time; use rhs()");
         goto done;
     }
-    if (S.M > 64 && !(monos = PyMem_Malloc(sizeof(double) * (size_t)S.M))) {
-        monos = monos_stack;
-        PyErr_NoMemory();
-        goto done;
+    if (S.M > 64) {
+        monos = PyMem_Malloc(sizeof(double) * (size_t)S.M);
+        monos2 = PyMem_Malloc(sizeof(v2d) * (size_t)S.M);
+        if (!monos || !monos2) {
+            PyErr_NoMemory();
+            goto done;
+        }
     }
     const double *X = b[0].buf, *dcmd = b[1].buf, *h = b[2].buf, *dstart = b[3].buf, *extra = b[5].buf;
     const int64_t *rows = b[4].buf;
     double *out = b[6].buf;
-    for (Py_ssize_t i = 0; i < n; i++) {
+    Py_ssize_t i0 = 0;
+    if (fused && S.V == 1 && S.hull_on) /* pairs of runs share the hull's coefficients: evaluate them together */
+        for (; i0 + 1 < n; i0 += 2) {
+            const Py_ssize_t w[2] = {S.W == 1 ? 0 : (Py_ssize_t)rows[i0], S.W == 1 ? 0 : (Py_ssize_t)rows[i0 + 1]};
+            rk4_pair(&S, X + 7 * i0, X + 7 * (i0 + 1), dcmd + i0, h + i0, dstart + i0, w, n, K, i0, out, monos2);
+        }
+    for (Py_ssize_t i = i0; i < n; i++) {
         const Py_ssize_t c = S.V == 1 ? 0 : (Py_ssize_t)rows[i], w = S.W == 1 ? 0 : (Py_ssize_t)rows[i];
         const double *x = X + 7 * i;
         double *o = out + 7 * i;
@@ -261,6 +351,7 @@ static PyObject *run(PyObject *args, int fused) {
     result = objs[6];
 done:
     if (monos != monos_stack) PyMem_Free(monos);
+    if (monos2 != monos2_stack) PyMem_Free(monos2);
     release(b);
     return result;
 }

@@ -11,6 +11,11 @@ from it with the control the event sets, so switching does not wait for the next
 rule may end runs; a divergence test may end runs with a reason. Ended runs are frozen and no longer
 evaluated; the others go on. Every operation is elementwise over runs, so a batch of N gives the same bits
 as N single runs.
+
+When the caller gives a multi-step function and the controller says its controls will stay steady for a
+number of steps (``steady_steps``, with a side-effect-free ``stop_many``), the engine takes those steps in one
+call and applies the divergence test and the stop rule to all of them afterwards; what it records is the same,
+bit for bit, as stepping one at a time (tests/test_simulate.py).
 """
 from __future__ import annotations
 

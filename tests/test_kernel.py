@@ -141,3 +141,21 @@ def test_numpy_path_gives_the_same_manoeuvre(monkeypatch):
     slow = simulate.run(slow_ship, man).runs[0].metrics
     for key in ("advance_m", "transfer_m", "tactical_diameter_m", "steady_turning_diameter_m"):
         assert getattr(fast, key) == pytest.approx(getattr(slow, key), rel=1e-9)
+
+
+@needs_kernel
+@pytest.mark.parametrize("name", ["mariner", "dtmb5512"])
+def test_fused_steps_of_a_batch_give_the_bits_of_its_runs(name):
+    """The compiled step evaluates the hull of two runs at once (paired lanes, the last run of an odd batch
+    alone): each run's states are those of the run integrated by itself, to the bit, over several steps."""
+    ship, _ = load_ship(SHIPS / f"{name}.yaml")
+    X, cmd = _states(ship, 7)
+    many = ship.rk4_multistepper()
+    whole = many(X, cmd, 0.05, 5, np.arange(7))
+    for i in range(7):
+        assert np.array_equal(many(X[i:i + 1], cmd[i:i + 1], 0.05, 5, np.array([i]))[:, 0], whole[:, i])
+    single = ship.rk4_stepper()
+    Y = X
+    for k in range(5):  # k single fused steps = one call of k steps
+        Y = single(Y, cmd, 0.05, Y[:, 6], np.arange(7))
+        assert np.array_equal(Y, whole[k])
