@@ -201,6 +201,11 @@ def main(argv=None) -> int:
         best[1] = min(best[1], engine_run(ship, [35.0])[0])
         for n in sizes:
             best[n] = min(best[n], engine_run(ship, np.linspace(5, 35, n))[0] / n)
+        if not args.quick:  # 10 000 runs in chunks of 1000 (their trajectories would not fit the memory target)
+            t0 = time.perf_counter()
+            for i in range(0, 10000, 1000):
+                engine_run(ship, np.linspace(5, 35, 10000)[i:i + 1000])
+            best[10000] = min(best.get(10000, math.inf), (time.perf_counter() - t0) / 10000)
     t_ivp, t_ivp_np, t_single = best["ivp"], best["ivp_np"], best[1]
     print(f"\nsolve_ivp RK45 rtol 1e-6 loop, compiled right-hand side: {1e3 * t_ivp:8.2f} ms per manoeuvre "
           f"(mean of {n_ivp}; the strict comparison: the same code the engine calls)")
@@ -216,17 +221,12 @@ def main(argv=None) -> int:
     print("(each the best of three interleaved rounds)")
     totals = {}
     if not args.quick:
-        totals[1000] = best[1000] * 1000
-        t0 = time.perf_counter()  # the trajectory of 10 000 runs would not fit the memory target: chunks of 1000
-        for i in range(0, 10000, 1000):
-            engine_run(ship, np.linspace(5, 35, 10000)[i:i + 1000])
-        totals[10000] = time.perf_counter() - t0
-        print(f"engine N = 10000 (chunks)    : {1e3 * totals[10000] / 10000:9.3f} ms per manoeuvre "
-              f"({t_ivp / (totals[10000] / 10000):.1f}x the compiled solve_ivp loop)")
+        totals = {1000: best[1000] * 1000, 10000: best[10000] * 10000}
+        print(f"engine N = 10000 (chunks)    : {1e3 * best[10000]:9.3f} ms per manoeuvre "
+              f"({t_ivp / best[10000]:.1f}x the compiled solve_ivp loop)")
     if 10000 in totals:
         expo = math.log(totals[10000] / totals[1000]) / math.log(10.0)
-        print(f"cost growth: exponent of total time vs N from 1000 (best) to 10000 (one run) = {expo:.3f} "
-              "(target 0.9-1.1)")
+        print(f"cost growth: exponent of total time vs N from 1000 to 10000 = {expo:.3f} (target 0.9-1.1)")
         t2 = parallel_run(list(np.linspace(5, 35, 10000)), workers=2)
         print(f"--workers 2, N = 10000       : {1e3 * t2 / 10000:9.3f} ms per manoeuvre (target <= 1 ms)")
         print(f"peak RSS, summary-only batch of N = 10000: {summary_batch_peak_rss_mb(10000):.0f} MB (target <= 300 MB)")
