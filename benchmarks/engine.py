@@ -26,12 +26,14 @@ from scipy.integrate import solve_ivp
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "tests"))
 
 from shipsim import simulate  # noqa: E402
 from shipsim.io import load_ship, parse_manoeuvre  # noqa: E402
 from shipsim.metrics import turning_metrics  # noqa: E402
 from shipsim.model.ship import IDELTA, IPSI, IR, IU, IV, IX, IY  # noqa: E402
 from shipsim.trajectory import Trajectory  # noqa: E402
+from oracles.gear_split import gear_split_reference  # noqa: E402
 
 DURATION = 700.0
 FIGURES = ("advance_m", "transfer_m", "tactical_diameter_m", "max_advance_m", "max_transfer_m",
@@ -142,29 +144,8 @@ def ivp_figures(ship, angle, method, rtol, atol):
 
 
 def exact_rudder_reference(ship, angle_deg):
-    """DOP853 (rtol 1e-12) with the steering gear's own law split where it changes form, so that no step
-    straddles a kink: the rudder moves at the maximum rate until it is within rate·T_δ of the command (ideal
-    gear: until it reaches it), then follows δ̇ = (δ_c − δ)/T_δ (ideal gear: is held). Returns (switch time [s],
-    dense solution of the second piece)."""
-    target = math.radians(angle_deg)
-    rate, tc = ship.gear.max_rate, ship.gear.time_constant
-    t_s = max(target - rate * (tc or 0.0), 0.0) / rate
-    cmd = np.array([target])
-
-    def f(first):
-        def g(t, s):
-            out = ship.derivatives(s[None, :], cmd, 1.0)[0]
-            out[IDELTA] = rate if first else (0.0 if tc is None else (target - s[IDELTA]) / tc)
-            return out
-        return g
-
-    s0 = np.zeros(7)
-    s0[IU] = ship.U0
-    a = solve_ivp(f(True), (0.0, t_s), s0, method="DOP853", rtol=1e-12, atol=1e-12)
-    s1 = a.y[:, -1].copy()
-    s1[IDELTA] = rate * t_s  # exact
-    b = solve_ivp(f(False), (t_s, DURATION + 5.0), s1, method="DOP853", rtol=1e-12, atol=1e-12, dense_output=True)
-    return t_s, b.sol
+    """The two-piece DOP853 reference of tests/oracles/gear_split.py, to DURATION + 5 s."""
+    return gear_split_reference(ship, angle_deg, DURATION + 5.0)
 
 
 def state_error(ship, angle_deg, dt, ref_sol):

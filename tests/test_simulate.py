@@ -1,38 +1,16 @@
-"""The orchestrator's own duties (shipsim.simulate): the steering-gear event and the fused step.
+"""The orchestrator's own duties (shipsim.simulate): the steering-gear event, the fused and chunked steps.
 
-Oracle for the gear event: DOP853 (rtol 1e-12) integrated in two pieces split where the Mariner's lag gear
-(T_δ = 1 s, 5 °/s) leaves its rate limit, so no adaptive step straddles the kink; the engine must then be
-fourth order at steps that do not divide that instant (tolerance: observed order ≥ 3.7)."""
+Oracle for the gear event: tests/oracles/gear_split.py, DOP853 (rtol 1e-12) integrated in two pieces split
+where the Mariner's lag gear (T_δ = 1 s, 5 °/s) leaves its rate limit, so no adaptive step straddles the
+kink; the engine must then be fourth order at steps that do not divide that instant (tolerance: observed
+order ≥ 3.7). Oracle for the chunked steps: the same engine stepping one step at a time (bit for bit)."""
 import math
 
 import numpy as np
-from scipy.integrate import solve_ivp
-
+from oracles.gear_split import gear_split_reference
 from shipsim import simulate
-from shipsim.model.ship import IDELTA, IPSI, IU, IX, IY
+from shipsim.model.ship import IDELTA, IPSI, IX, IY
 from conftest import turning
-
-
-def _reference(ship, angle, t_end):
-    target = math.radians(angle)
-    rate, tc = ship.gear.max_rate, ship.gear.time_constant
-    t_s = (target - rate * tc) / rate
-    cmd = np.array([target])
-
-    def f(first):
-        def g(t, s):
-            out = ship.derivatives(s[None, :], cmd, 1.0)[0]
-            out[IDELTA] = rate if first else (target - s[IDELTA]) / tc
-            return out
-        return g
-
-    s0 = np.zeros(7)
-    s0[IU] = ship.U0
-    a = solve_ivp(f(True), (0.0, t_s), s0, method="DOP853", rtol=1e-12, atol=1e-12)
-    s1 = a.y[:, -1].copy()
-    s1[IDELTA] = rate * t_s
-    b = solve_ivp(f(False), (t_s, t_end + 1.0), s1, method="DOP853", rtol=1e-12, atol=1e-12, dense_output=True)
-    return b.sol
 
 
 def _errors(ship, sol, steps, t_end=60.0):
@@ -45,7 +23,7 @@ def _errors(ship, sol, steps, t_end=60.0):
 
 
 def test_lag_gear_kink_is_an_event_and_rk4_stays_fourth_order(mariner, monkeypatch):
-    sol = _reference(mariner, 35.0, 60.0)
+    sol = gear_split_reference(mariner, 35.0, 61.0)[1]
     steps = (0.47, 0.235, 0.1175)  # the kink at 6 s falls inside a step at each of them
     errs = _errors(mariner, sol, steps)
     orders = [math.log2(errs[i] / errs[i + 1]) for i in range(2)]
