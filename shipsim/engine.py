@@ -55,6 +55,8 @@ class Controller(Protocol):
     # steady_steps(t, idx) -> int: for how many steps from the one starting at t the controls stay those just
     #     returned, with no event, whatever the states (controls() would return them and change nothing)
     # stop_many(ts (K,), Xs (K, k, n), idx) -> (K, k) bool: stop() at each of K times, without side effects
+    # first_event(t0, X0, ts, Xs, idx) -> int: (with events) how many leading steps of such a chunk hold no
+    #     event of any run
 
 
 @dataclass
@@ -147,7 +149,8 @@ def integrate(f: Callable, X0: np.ndarray, dt: float, n_steps: int, controller: 
     has_events = hasattr(controller, "event_time")
     X = X0.copy()
     C = C0
-    chunked = multi_step is not None and hasattr(controller, "steady_steps") and hasattr(controller, "stop_many")
+    chunked = (multi_step is not None and hasattr(controller, "steady_steps") and hasattr(controller, "stop_many")
+               and (not has_events or hasattr(controller, "first_event")))
     k = 0
     n_used = 1
     with np.errstate(all="ignore"):
@@ -158,11 +161,16 @@ def integrate(f: Callable, X0: np.ndarray, dt: float, n_steps: int, controller: 
             K = (min(int(controller.steady_steps(t[k], active)), n_steps - k, CHUNK,
                      max(2, CHUNK_ROWS // len(active))) if chunked else 1)
             if K >= 2:
-                k, n_used, active, X = _chunk(k, K, X, C, dt, t, active, states, controls, last, status, reason,
-                                              multi_step, controller, diverged)
-                if active.size == 0:
-                    break
-                continue
+                Xs, Cs = multi_step(X, C, dt, K, active)
+                if has_events:  # keep the steps before the first one with an event; that one is taken singly
+                    K = int(controller.first_event(t[k], X, t[k + 1:k + 1 + K], Xs, active))
+                    Xs, Cs = Xs[:K], Cs[:K]
+                if K >= 1:
+                    k, n_used, active, X = _chunk(k, K, X, Xs, Cs, t, active, states, controls, last, status,
+                                                  reason, controller, diverged)
+                    if active.size == 0:
+                        break
+                    continue
             controls[k, active] = C
             Xn = step(t[k], X, C, dt, active)
             if has_events:
@@ -203,11 +211,10 @@ def integrate(f: Callable, X0: np.ndarray, dt: float, n_steps: int, controller: 
                         status=status, reason=reason)
 
 
-def _chunk(k, K, X, C, dt, t, active, states, controls, last, status, reason, multi_step, controller, diverged):
-    """Steps k … k+K−1 in one multi-step call, recorded exactly as K single steps would record them: each run
-    ends at its first divergence or stop (divergence first), its later rows repeat its last ones.
-    Returns (next step, samples used, runs still active, their states)."""
-    Xs, Cs = multi_step(X, C, dt, K, active)
+def _chunk(k, K, X, Xs, Cs, t, active, states, controls, last, status, reason, controller, diverged):
+    """Steps k … k+K−1 taken by one multi-step call (states Xs, controls Cs), recorded exactly as K single
+    steps would record them: each run ends at its first divergence or stop (divergence first), its later rows
+    repeat its last ones. Returns (next step, samples used, runs still active, their states)."""
     na, n = X.shape
     why = None if diverged is None else diverged(Xs.reshape(K * na, n))
     bad = np.zeros((K, na), bool) if why is None else (why != "").reshape(K, na)

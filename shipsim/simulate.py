@@ -106,9 +106,14 @@ class _WithRudderStart:
         self._ctrl_events = hasattr(ctrl, "event_time")
         if self._ctrl_events or self.gear is not None:  # the engine checks for events only if asked to
             self.event_time = self._event_time
-        if hasattr(ctrl, "steady_steps") and not self._ctrl_events:  # several steps per engine call
-            self.steady_steps = self._steady_steps
+        if hasattr(ctrl, "steady_steps") and (not self._ctrl_events or hasattr(ctrl, "first_event")):
+            self.steady_steps = self._steady_steps  # several steps per engine call
             self.stop_many = ctrl.stop_many
+            self.first_event = self._first_event
+
+    def _first_event(self, t0, X0, ts, Xs, idx) -> int:
+        # the gear has no event to come once settled (_steady_steps allows chunks only then)
+        return self.ctrl.first_event(t0, X0, ts, Xs, idx) if self._ctrl_events else len(ts)
 
     def _steady_steps(self, t, idx) -> int:
         if self.gear is not None and not (self._settled is not None and self._settled.shape == self._cmd.shape

@@ -73,3 +73,45 @@ def test_chunked_steps_give_the_bits_of_single_steps(monkeypatch):
         _same(fast, slow)
         seen |= set(fast.status)
     assert seen == {"stopped", "diverged", "time_limit"}
+
+
+def test_chunked_zigzags_give_the_bits_of_single_steps(monkeypatch):
+    """Zig-zags chunk between executes and take each execute's step singly (the event splits it): the result,
+    the execute times and the figures equal stepping one at a time, to the bit; a lag gear (Mariner) and an
+    ideal one (DTMB 5512)."""
+    from shipsim import engine
+    from shipsim.io import load_manoeuvre, load_ship
+    from conftest import MANOEUVRES, SHIPS
+
+    for ship_name, man_name in (("mariner", "zigzag_10_10_stbd"), ("dtmb5512", "zigzag_20_20_port"),
+                                ("dtmb5512", "zigzag_10_10_stbd")):
+        ship = load_ship(SHIPS / f"{ship_name}.yaml")[0]
+        man = load_manoeuvre(MANOEUVRES / f"{man_name}.yaml")
+        fast, ctrl_f, _ = simulate.integrate_manoeuvre(ship, man)
+        monkeypatch.setattr(engine, "CHUNK", 1)
+        slow, ctrl_s, _ = simulate.integrate_manoeuvre(ship, man)
+        monkeypatch.undo()
+        _same(fast, slow)
+        assert ctrl_f.execute_times == ctrl_s.execute_times and len(ctrl_f.execute_times[0]) == man.executes
+
+
+def test_chunked_mixed_batch_gives_the_figures_of_single_steps(monkeypatch):
+    """Several manoeuvres as one batch (as imo-check runs them): turning circles, initial turning and zig-zags
+    chunk together; every figure and trajectory equals stepping one at a time, to the bit."""
+    from shipsim import engine
+    from shipsim.io import load_manoeuvre, load_ship
+    from conftest import MANOEUVRES, SHIPS
+
+    names = ("turning_circle_35_stbd", "initial_turning_10", "zigzag_10_10_stbd", "zigzag_20_20_port")
+    for ship_name in ("mariner", "dtmb5512"):
+        ship = load_ship(SHIPS / f"{ship_name}.yaml")[0]
+        mans = [load_manoeuvre(MANOEUVRES / f"{n}.yaml") for n in names]
+        fast = simulate.run_many(ship, mans)
+        monkeypatch.setattr(engine, "CHUNK", 1)
+        slow = simulate.run_many(ship, mans)
+        monkeypatch.undo()
+        for a, b in zip(fast, slow):
+            for ra, rb in zip(a.runs, b.runs):
+                assert ra.status == rb.status and repr(ra.metrics.to_dict()) == repr(rb.metrics.to_dict())  # NaN-safe
+                assert np.array_equal(ra.trajectory.x, rb.trajectory.x) and np.array_equal(ra.trajectory.psi,
+                                                                                            rb.trajectory.psi)

@@ -46,6 +46,26 @@ class CompositeController:
             self.parts.append((ctrl, off, size))
             off += size
         self.n = off
+        if all(hasattr(c, "steady_steps") and hasattr(c, "stop_many")
+               and (not hasattr(c, "event_time") or hasattr(c, "first_event")) for c, _, _ in self.parts):
+            self.steady_steps = self._steady_steps  # several steps per engine call, if every part allows it
+            self.stop_many = self._stop_many
+            self.first_event = self._first_event
+
+    def _steady_steps(self, t, idx) -> int:
+        return min((int(c.steady_steps(t, local)) for c, _, local in self._split(idx)), default=1 << 30)
+
+    def _stop_many(self, ts, Xs, idx):
+        import numpy as np
+
+        out = np.zeros((len(ts), len(idx)), bool)
+        for ctrl, mask, local in self._split(idx):
+            out[:, mask] = ctrl.stop_many(ts, Xs[:, mask], local)
+        return out
+
+    def _first_event(self, t0, X0, ts, Xs, idx) -> int:
+        return min((int(c.first_event(t0, X0[mask], ts, Xs[:, mask], local))
+                    for c, mask, local in self._split(idx) if hasattr(c, "event_time")), default=len(ts))
 
     def _split(self, idx):
         for ctrl, off, size in self.parts:

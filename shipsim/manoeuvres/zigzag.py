@@ -128,3 +128,25 @@ class ZigZagController:
     def stop(self, t, X, idx):
         # after the last execute, stop once the heading has peaked (the ship turns the new rudder's way)
         return (self.count[idx] >= self.executes) & (self.side[idx] * X[:, IR] > 0)
+
+    # several steps per engine call (see shipsim.engine): the command changes only at the first execute and at
+    # events, so a chunk of steps is taken and cut before the first step in which any run has an event
+
+    def steady_steps(self, t, idx) -> int:
+        """Steps from the one starting at t [s] with the command controls() just returned: up to the first
+        execute (which records the heading), then until an event (cut by :meth:`first_event`)."""
+        k = int(round(t / self.dt))
+        return self.n_order - k if k < self.n_order else 1 << 30
+
+    def stop_many(self, ts, Xs, idx):
+        """:meth:`stop` for states Xs (K, len(idx), 7) at the times ts (K,) [s]: a (K, len(idx)) mask."""
+        return (self.count[idx] >= self.executes) & (self.side[idx] * Xs[:, :, IR] > 0)
+
+    def first_event(self, t0, X0, ts, Xs, idx) -> int:
+        """How many leading steps of a chunk (states X0 at t0 [s], then Xs (K, len(idx), 7) at ts) hold no
+        event of any run: the steps in which :meth:`event_time` would return NaN for every run."""
+        s = self.side[idx]
+        live = (self.count[idx] >= 1) & (self.count[idx] < self.executes)
+        y = s * (np.concatenate([X0[None, :, IPSI], Xs[:, :, IPSI]]) - self.psi0[idx]) - self.trigger[idx]
+        hit = ((y[:-1] < 0) & (y[1:] >= 0) & live).any(axis=1)
+        return int(hit.argmax()) if hit.any() else len(ts)
