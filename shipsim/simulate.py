@@ -116,12 +116,16 @@ class _WithRudderStart:
         return self.ctrl.first_event(t0, X0, ts, Xs, idx) if self._ctrl_events else len(ts)
 
     def _steady_steps(self, t, idx) -> int:
-        if self.gear is not None and not (self._settled is not None and self._settled.shape == self._cmd.shape
-                                          and np.array_equal(self._settled, self._cmd)):
+        if self.gear is not None and not self._is_settled():
             return 1  # the gear may still leave its rate limit (an event): one step at a time
         return self.ctrl.steady_steps(t, idx)
 
     _settled = None  # the commands under which every rudder had left its rate limit (no gear event to come)
+
+    def _is_settled(self) -> bool:
+        """Whether every rudder had left its rate limit under the commands now held."""
+        return (self._settled is not None and self._settled.shape == self._cmd.shape
+                and np.array_equal(self._settled, self._cmd))
 
     def controls(self, t, X, idx):
         cmd = np.asarray(self.ctrl.controls(t, X, idx), float).reshape(len(idx))
@@ -138,7 +142,7 @@ class _WithRudderStart:
         """Time in (t0, t1) at which the rudder leaves its rate limit under the held command, else NaN [s]."""
         g = self.gear
         cmd = self._cmd
-        if self._settled is not None and self._settled.shape == cmd.shape and np.array_equal(self._settled, cmd):
+        if self._is_settled():
             return np.full(len(cmd), np.nan)  # the lag phase lasts until the command changes
         gap = np.abs(np.clip(cmd, -g.max_angle, g.max_angle) - X0[:, IDELTA]) - g.max_rate * g.time_constant
         ts = t0 + gap / g.max_rate

@@ -27,6 +27,15 @@ class Duration:
         return f"{self.value:g} s" if self.unit == "s" else f"{self.value:g} L/U0"
 
 
+FOREVER = 1 << 30  # steady_steps of a command that no longer changes
+
+
+def steps_to_order(k: int, n_order: int) -> int:
+    """steady_steps of a controller whose command is zero up to step n_order (where controls() records the
+    heading) and steady after it: the steps left before the order, then FOREVER."""
+    return n_order - k if k < n_order else FOREVER
+
+
 class CompositeController:
     """Several manoeuvres' controllers as one, so different manoeuvres integrate as one batch.
 
@@ -53,7 +62,7 @@ class CompositeController:
             self.first_event = self._first_event
 
     def _steady_steps(self, t, idx) -> int:
-        return min((int(c.steady_steps(t, local)) for c, _, local in self._split(idx)), default=1 << 30)
+        return min((int(c.steady_steps(t, local)) for c, _, local in self._split(idx)), default=FOREVER)
 
     def _stop_many(self, ts, Xs, idx):
         import numpy as np

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from shipsim.manoeuvres.base import Duration
+from shipsim.manoeuvres.base import Duration, steps_to_order
 from shipsim.model.ship import IPSI
 
 
@@ -90,19 +90,16 @@ class TurningController:
         return self.deltas[idx]
 
     def stop(self, t, X, idx):
-        if self._step(t) <= self.n_order:
-            return np.zeros(len(idx), bool)
-        change = self.sign[idx] * (X[:, IPSI] - self.psi_order[idx])
-        return change >= self.stop_change
+        return self.stop_many(np.array([t]), X[None], idx)[0]
 
     def steady_steps(self, t, idx) -> int:
         """Steps from the one starting at t [s] over which the command stays what controls() returned: up to the
         order (which records the heading), then for ever."""
-        k = self._step(t)
-        return self.n_order - k if k < self.n_order else 1 << 30
+        return steps_to_order(self._step(t), self.n_order)
 
     def stop_many(self, ts, Xs, idx):
-        """:meth:`stop` at each time of ts (K,) [s] for states Xs (K, len(idx), 7): a (K, len(idx)) mask."""
+        """The stop rule at each time of ts (K,) [s] for states Xs (K, len(idx), 7): a (K, len(idx)) mask. A run
+        stops once its heading has changed by stop_change from the heading at the order."""
         after = np.rint(np.asarray(ts) / self.dt).astype(np.int64) > self.n_order
         change = self.sign[idx] * (Xs[:, :, IPSI] - self.psi_order[idx])
         return after[:, None] & (change >= self.stop_change)

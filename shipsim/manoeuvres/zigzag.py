@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from shipsim.manoeuvres.base import Duration
+from shipsim.manoeuvres.base import Duration, steps_to_order
 from shipsim.model.ship import IPSI, IR
 
 
@@ -109,14 +109,19 @@ class ZigZagController:
                 self.execute_times[i].append(float(t))
         return self.side[idx] * self.amp[idx]
 
+    def _live(self, idx):
+        """Runs between their first and last execute (looking for the next)."""
+        return (self.count[idx] >= 1) & (self.count[idx] < self.executes)
+
+    def _past_trigger(self, psi, idx):
+        """How far the heading psi [rad] (…, len(idx)) is past the current side's trigger [rad]."""
+        return self.side[idx] * (psi - self.psi0[idx]) - self.trigger[idx]
+
     def event_time(self, t0, X0, t1, X1, idx):
         s = self.side[idx]
-        live = (self.count[idx] >= 1) & (self.count[idx] < self.executes)
-        level = self.trigger[idx]
-        y0 = s * (X0[:, IPSI] - self.psi0[idx]) - level
-        y1 = s * (X1[:, IPSI] - self.psi0[idx]) - level
-        te = hermite_crossing(t0, t1, y0, y1, s * X0[:, IR], s * X1[:, IR])
-        return np.where(live, te, np.nan)
+        te = hermite_crossing(t0, t1, self._past_trigger(X0[:, IPSI], idx), self._past_trigger(X1[:, IPSI], idx),
+                              s * X0[:, IR], s * X1[:, IR])
+        return np.where(self._live(idx), te, np.nan)
 
     def on_event(self, te, Xe, idx):
         self.side[idx] = -self.side[idx]
@@ -126,8 +131,7 @@ class ZigZagController:
         return self.side[idx] * self.amp[idx]
 
     def stop(self, t, X, idx):
-        # after the last execute, stop once the heading has peaked (the ship turns the new rudder's way)
-        return (self.count[idx] >= self.executes) & (self.side[idx] * X[:, IR] > 0)
+        return self.stop_many(np.array([t]), X[None], idx)[0]
 
     # several steps per engine call (see shipsim.engine): the command changes only at the first execute and at
     # events, so a chunk of steps is taken and cut before the first step in which any run has an event
@@ -135,18 +139,16 @@ class ZigZagController:
     def steady_steps(self, t, idx) -> int:
         """Steps from the one starting at t [s] with the command controls() just returned: up to the first
         execute (which records the heading), then until an event (cut by :meth:`first_event`)."""
-        k = int(round(t / self.dt))
-        return self.n_order - k if k < self.n_order else 1 << 30
+        return steps_to_order(int(round(t / self.dt)), self.n_order)
 
     def stop_many(self, ts, Xs, idx):
-        """:meth:`stop` for states Xs (K, len(idx), 7) at the times ts (K,) [s]: a (K, len(idx)) mask."""
+        """The stop rule for states Xs (K, len(idx), 7) at the times ts (K,) [s]: a (K, len(idx)) mask. After
+        the last execute a run stops once its heading has peaked (the ship turns the new rudder's way)."""
         return (self.count[idx] >= self.executes) & (self.side[idx] * Xs[:, :, IR] > 0)
 
     def first_event(self, t0, X0, ts, Xs, idx) -> int:
         """How many leading steps of a chunk (states X0 at t0 [s], then Xs (K, len(idx), 7) at ts) hold no
         event of any run: the steps in which :meth:`event_time` would return NaN for every run."""
-        s = self.side[idx]
-        live = (self.count[idx] >= 1) & (self.count[idx] < self.executes)
-        y = s * (np.concatenate([X0[None, :, IPSI], Xs[:, :, IPSI]]) - self.psi0[idx]) - self.trigger[idx]
-        hit = ((y[:-1] < 0) & (y[1:] >= 0) & live).any(axis=1)
+        y = self._past_trigger(np.concatenate([X0[None, :, IPSI], Xs[:, :, IPSI]]), idx)
+        hit = ((y[:-1] < 0) & (y[1:] >= 0) & self._live(idx)).any(axis=1)
         return int(hit.argmax()) if hit.any() else len(ts)
